@@ -1,0 +1,142 @@
+"""Opening a database by path or URL: SQLite files in WAL mode, or any SQLAlchemy URL.
+
+A database is inspected before anything is written to it: a file that is not SQLite, a SQLite
+database of another application, or one stamped by a newer robota-teach is refused and left
+byte-for-byte untouched. Only then is WAL mode switched on and the schema upgraded.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from pathlib import Path
+
+from sqlalchemy import Connection, Engine, create_engine, event, text
+from sqlalchemy.engine import make_url
+from sqlalchemy.exc import ArgumentError, DBAPIError, NoSuchModuleError
+
+from robota_teach.core.errors import NotFoundError, RobotaTeachError
+from robota_teach.storage import migrations
+
+SQLITE_MAGIC = b"SQLite format 3\x00"
+BUSY_TIMEOUT_MS = 30_000
+PG_APPEND_LOCK_KEY = 0x726F626F  # any fixed 64-bit key, shared by every writer of the database
+
+
+class DatabaseError(RobotaTeachError):
+    """The database could not be opened or used."""
+
+
+def to_url(target: str) -> str:
+    """A plain path means a SQLite file; anything with ``://`` is an SQLAlchemy URL."""
+    if "://" in target:
+        return target
+    return "sqlite:///" + str(Path(target).expanduser())
+
+
+def describe(target: str) -> str:
+    """A printable name for the database that never shows a password."""
+    if "://" not in target:
+        return target
+    try:
+        return make_url(target).render_as_string(hide_password=True)
+    except ArgumentError:
+        return "the database URL"
+
+
+def open_engine(target: str, create: bool = True) -> Engine:
+    url = to_url(target)
+    where = describe(target)
+    if url.startswith("sqlite"):
+        _inspect_sqlite_file(Path(url.removeprefix("sqlite:///")), create)
+    try:
+        engine = _create_engine(url)
+    except (ArgumentError, NoSuchModuleError) as exc:
+        raise DatabaseError(f"cannot use database URL {where}: {exc}") from None
+    try:
+        _prepare(engine, where)
+    except DBAPIError as exc:
+        engine.dispose()
+        raise DatabaseError(f"cannot open {where}: {_first_line(exc)}") from None
+    except RobotaTeachError:
+        engine.dispose()
+        raise
+    return engine
+
+
+def _inspect_sqlite_file(path: Path, create: bool) -> None:
+    if path.is_dir():
+        raise DatabaseError(f"{path} is a directory, not a database file")
+    if not path.exists():
+        if not create:
+            raise NotFoundError(f"no database at {path} (run `robota-teach init` first)")
+        if not path.parent.exists():
+            raise DatabaseError(f"cannot create {path}: folder {path.parent} does not exist")
+        return
+    with path.open("rb") as handle:
+        head = handle.read(len(SQLITE_MAGIC))
+    if head and head != SQLITE_MAGIC:
+        raise DatabaseError(f"{path} is not a robota-teach database (not an SQLite file)")
+
+
+def _create_engine(url: str) -> Engine:
+    if url.startswith("sqlite"):
+        engine = create_engine(url, connect_args={"timeout": BUSY_TIMEOUT_MS / 1000})
+        event.listen(engine, "connect", _sqlite_on_connect)
+        event.listen(engine, "begin", _sqlite_on_begin)
+        return engine
+    return create_engine(url, pool_pre_ping=True)
+
+
+def _sqlite_on_connect(dbapi_connection: object, _record: object) -> None:
+    # Let SQLAlchemy's "begin" event issue BEGIN itself, so writers can take the lock up front.
+    dbapi_connection.isolation_level = None  # type: ignore[attr-defined]
+    cursor = dbapi_connection.cursor()  # type: ignore[attr-defined]
+    cursor.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
+    cursor.execute("PRAGMA synchronous = FULL")
+    cursor.close()
+
+
+def _sqlite_on_begin(conn: Connection) -> None:
+    mode = "IMMEDIATE" if conn.get_execution_options().get("rt_write") else "DEFERRED"
+    conn.exec_driver_sql(f"BEGIN {mode}")
+
+
+def _prepare(engine: Engine, where: str) -> None:
+    """Refuse foreign or newer databases without writing, then switch on WAL and upgrade."""
+    with engine.connect() as conn:
+        version = migrations.stored_version(conn, where)
+        conn.rollback()
+    migrations.check_supported(version, where)
+    if engine.dialect.name == "sqlite":
+        raw = engine.raw_connection()  # outside any transaction: WAL cannot be set inside one
+        try:
+            raw.cursor().execute("PRAGMA journal_mode = WAL")
+        finally:
+            raw.close()
+    from robota_teach.storage.schema import SCHEMA_VERSION
+
+    if version < SCHEMA_VERSION:
+        with write_transaction(engine) as conn:
+            current = migrations.stored_version(conn, where)  # re-read under the lock
+            migrations.check_supported(current, where)
+            migrations.upgrade(conn, current)
+
+
+@contextlib.contextmanager
+def write_transaction(engine: Engine) -> Iterator[Connection]:
+    """A transaction that holds the database's single append lock from its first statement.
+
+    SQLite: ``BEGIN IMMEDIATE`` (waits up to the busy timeout). PostgreSQL: a transaction-scoped
+    advisory lock, so positions are assigned and committed strictly in order and a reader never
+    sees a position filled in behind it.
+    """
+    with engine.connect().execution_options(rt_write=True) as conn, conn.begin():
+        if engine.dialect.name == "postgresql":
+            conn.execute(text("SELECT pg_advisory_xact_lock(:key)"), {"key": PG_APPEND_LOCK_KEY})
+        yield conn
+
+
+def _first_line(exc: BaseException) -> str:
+    message = str(getattr(exc, "orig", None) or exc)
+    return message.strip().splitlines()[0] if message.strip() else type(exc).__name__

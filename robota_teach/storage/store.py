@@ -1,0 +1,288 @@
+"""The event store: an append-only log of events in streams, one stream per session.
+
+``append`` is one transaction: either every event of the batch is stored, at consecutive
+versions of its stream and consecutive global positions, or none is. A stale
+``expected_version`` raises :class:`ConcurrencyConflictError`.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from sqlalchemy import Connection, Engine, func, select
+from sqlalchemy.exc import IntegrityError
+
+from robota_teach.core import all_events  # noqa: F401  (registers every event type)
+from robota_teach.core.errors import ConcurrencyConflictError, NotFoundError, ValidationError
+from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
+from robota_teach.core.session import ROBOT_KINDS, SessionStarted
+from robota_teach.storage import schema
+from robota_teach.storage.database import describe, open_engine, write_transaction
+
+Clock = Callable[[], str]
+EventLike = NewEvent | DomainEvent
+
+
+def utc_now() -> str:
+    return dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
+
+
+@dataclass(frozen=True)
+class SessionInfo:
+    name: str
+    robot: str
+    seed: int
+    kind: str
+    parent: str | None
+    created_at: str
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "robot": self.robot,
+            "seed": self.seed,
+            "kind": self.kind,
+            "parent": self.parent,
+            "created_at": self.created_at,
+            "settings": self.settings,
+        }
+
+
+@dataclass(frozen=True)
+class RawEvent:
+    """A stored event before decoding, as export and import see it."""
+
+    version: int
+    event_type: str
+    schema_version: int
+    payload: str
+    tick: int
+    recorded_at: str
+
+
+class EventStore:
+    def __init__(self, engine: Engine, clock: Clock = utc_now, where: str = "database") -> None:
+        self.engine = engine
+        self.clock = clock
+        self.where = where
+
+    @classmethod
+    def open(cls, target: str, create: bool = True, clock: Clock = utc_now) -> EventStore:
+        return cls(open_engine(target, create=create), clock=clock, where=describe(target))
+
+    def close(self) -> None:
+        self.engine.dispose()
+
+    def __enter__(self) -> EventStore:
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        self.close()
+
+    # ---- writing ---------------------------------------------------------------------------
+
+    def append(
+        self, stream: str, events: Sequence[EventLike], expected_version: int | None
+    ) -> list[StoredEvent]:
+        """Append ``events`` to ``stream`` atomically; ``None`` skips the version check."""
+        raws = self._encode(events)
+        with self.transaction() as conn:
+            return self.append_in(conn, stream, raws, expected_version)
+
+    def transaction(self) -> Any:
+        """A write transaction holding the append lock; projections commit their state in it."""
+        return write_transaction(self.engine)
+
+    def append_in(
+        self, conn: Connection, stream: str, raws: Sequence[RawEvent], expected_version: int | None
+    ) -> list[StoredEvent]:
+        """Append already-encoded events inside the caller's write transaction."""
+        if not raws:
+            return []
+        current = _stream_version(conn, stream)
+        if expected_version is not None and current != expected_version:
+            raise ConcurrencyConflictError(stream, expected_version, current)
+        head = conn.execute(select(func.coalesce(func.max(schema.events.c.position), 0))).scalar()
+        rows = [
+            (int(head) + n + 1, stream, current + n + 1, raw.event_type, raw.schema_version,
+             raw.payload, raw.tick, raw.recorded_at)
+            for n, raw in enumerate(raws)
+        ]
+        try:
+            conn.exec_driver_sql(_insert_sql(conn), rows)
+        except IntegrityError:
+            raise ConcurrencyConflictError(stream, current, _stream_version(conn, stream)) from None
+        return [_stored(row) for row in rows]
+
+    def encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
+        return self._encode(events)
+
+    def _encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
+        now = self.clock()
+        raws = []
+        for item in events:
+            new = item if isinstance(item, NewEvent) else NewEvent(item, 0)
+            ev = new.event
+            raws.append(RawEvent(0, ev.event_type, ev.schema_version, encode(ev), new.tick, now))
+        return raws
+
+    def create_session(
+        self,
+        name: str,
+        robot: str,
+        seed: int,
+        kind: str = "teaching",
+        parent: str | None = None,
+        settings: dict[str, Any] | None = None,
+        first_events: Sequence[EventLike] = (),
+    ) -> SessionInfo:
+        """Register a session and append its ``SessionStarted`` (plus ``first_events``)."""
+        validate_session_name(name)
+        if robot not in ROBOT_KINDS:
+            raise ValidationError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOT_KINDS)}")
+        settings = dict(settings or {})
+        started = SessionStarted(name, robot, seed, kind, parent, settings)
+        raws = self._encode([started, *first_events])
+        info = SessionInfo(name, robot, seed, kind, parent, raws[0].recorded_at, settings)
+        with self.transaction() as conn:
+            self.insert_session(conn, info)
+            self.append_in(conn, name, raws, expected_version=0)
+        return info
+
+    def insert_session(self, conn: Connection, info: SessionInfo) -> None:
+        exists = conn.execute(
+            select(schema.sessions.c.name).where(schema.sessions.c.name == info.name)
+        ).first()
+        if exists or _stream_version(conn, info.name):
+            raise ValidationError(f"session {info.name!r} already exists")
+        conn.execute(
+            schema.sessions.insert(),
+            {**info.to_dict(), "settings": json.dumps(info.settings, sort_keys=True)},
+        )
+
+    # ---- reading ---------------------------------------------------------------------------
+
+    def get_session(self, name: str) -> SessionInfo:
+        with self.engine.connect() as conn:
+            row = conn.execute(
+                select(schema.sessions).where(schema.sessions.c.name == name)
+            ).first()
+        if row is None:
+            raise NotFoundError(f"no session named {name!r}")
+        return _session(row)
+
+    def list_sessions(self, kind: str | None = None) -> list[SessionInfo]:
+        query = select(schema.sessions).order_by(schema.sessions.c.created_at, schema.sessions.c.name)
+        if kind is not None:
+            query = query.where(schema.sessions.c.kind == kind)
+        with self.engine.connect() as conn:
+            return [_session(row) for row in conn.execute(query)]
+
+    def stream_version(self, stream: str) -> int:
+        with self.engine.connect() as conn:
+            return _stream_version(conn, stream)
+
+    def head_position(self) -> int:
+        with self.engine.connect() as conn:
+            return int(
+                conn.execute(select(func.coalesce(func.max(schema.events.c.position), 0))).scalar()
+            )
+
+    def event_counts(self) -> dict[str, int]:
+        query = select(schema.events.c.stream, func.count()).group_by(schema.events.c.stream)
+        with self.engine.connect() as conn:
+            return {stream: int(n) for stream, n in conn.execute(query)}
+
+    def read_stream(self, stream: str, after_version: int = 0) -> list[StoredEvent]:
+        return list(self.read_all(stream=stream, after_version=after_version))
+
+    def read_all(
+        self,
+        after: int = 0,
+        limit: int | None = None,
+        stream: str | None = None,
+        event_type: str | None = None,
+        after_version: int = 0,
+        until: int | None = None,
+    ) -> Iterator[StoredEvent]:
+        """Events in position order, decoded and upcast, optionally filtered."""
+        query = _event_query(after, limit, stream, event_type, after_version, until)
+        with self.engine.connect() as conn:
+            for row in conn.execute(query):
+                yield _stored(tuple(row))
+
+    def read_raw(self, stream: str) -> list[RawEvent]:
+        cols = schema.events.c
+        query = (
+            select(cols.version, cols.event_type, cols.schema_version, cols.payload, cols.tick,
+                   cols.recorded_at)
+            .where(cols.stream == stream)
+            .order_by(cols.version)
+        )
+        with self.engine.connect() as conn:
+            return [RawEvent(*row) for row in conn.execute(query)]
+
+
+def validate_session_name(name: str) -> None:
+    if not name or len(name) > 200 or not name.isprintable() or name != name.strip():
+        raise ValidationError(f"invalid session name {name!r}")
+
+
+def _stream_version(conn: Connection, stream: str) -> int:
+    query = select(func.coalesce(func.max(schema.events.c.version), 0)).where(
+        schema.events.c.stream == stream
+    )
+    return int(conn.execute(query).scalar() or 0)
+
+
+def _insert_sql(conn: Connection) -> str:
+    mark = "?" if conn.dialect.paramstyle == "qmark" else "%s"
+    columns = "position, stream, version, event_type, schema_version, payload, tick, recorded_at"
+    return f"INSERT INTO {schema.events.name} ({columns}) VALUES ({', '.join([mark] * 8)})"
+
+
+def _event_query(
+    after: int,
+    limit: int | None,
+    stream: str | None,
+    event_type: str | None,
+    after_version: int,
+    until: int | None,
+) -> Any:
+    cols = schema.events.c
+    query = select(
+        cols.position, cols.stream, cols.version, cols.event_type, cols.schema_version,
+        cols.payload, cols.tick, cols.recorded_at,
+    ).where(cols.position > after)
+    if stream is not None:
+        query = query.where(cols.stream == stream)
+        if after_version:
+            query = query.where(cols.version > after_version)
+    if event_type is not None:
+        query = query.where(cols.event_type == event_type)
+    if until is not None:
+        query = query.where(cols.position <= until)
+    query = query.order_by(cols.position)
+    if limit is not None:
+        query = query.limit(limit)
+    return query
+
+
+def _stored(row: tuple[Any, ...]) -> StoredEvent:
+    position, stream, version, event_type, schema_version, payload, tick, recorded_at = row
+    return StoredEvent(
+        position, stream, version, event_type, schema_version, tick, recorded_at,
+        decode(event_type, schema_version, payload),
+    )
+
+
+def _session(row: Any) -> SessionInfo:
+    return SessionInfo(
+        row.name, row.robot, int(row.seed), row.kind, row.parent, row.created_at,
+        json.loads(row.settings),
+    )
