@@ -1,0 +1,160 @@
+"""Free-flow, top-down action selection over a learned hierarchy.
+
+The competence being run picks an action for the current state by its kNN table (a behaviour or
+task) or its recorded list (a sequence). A primitive is executed at once; a sequence runs its
+actions in order without looking at the state; a task is iterated, polling the state after each
+primitive, until its table's choice for the current state is the goal label. A behaviour never
+chooses a goal and runs until the step budget is spent.
+
+The simulator is duck-typed: it needs ``state_vector()`` and
+``step(primitive, continuous=...) -> (state, info)`` with ``info["collided"]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.competences import GOAL_LABEL, PRIMITIVES
+from robota_teach.core.khepera.hierarchy import Hierarchy
+
+TASK_STEP_CAP = 400
+"""Most primitives one task invocation may run before it is stopped and reported as capped."""
+
+STALL_LIMIT = 50
+"""Most consecutive selections without a primitive before a run is declared stalled."""
+
+
+class SimLike(Protocol):
+    def state_vector(self) -> Any: ...
+
+    def step(self, primitive: str, continuous: bool = False) -> tuple[Any, dict[str, Any]]: ...
+
+
+@dataclass(frozen=True)
+class TraceStep:
+    """One executed primitive: the state it was chosen in and the choice at each level."""
+
+    state: tuple[float, ...]
+    chain: tuple[str, ...]
+    collided: bool
+
+
+@dataclass
+class Trace:
+    """What one execution did. ``reason``: goal, done, steps, stalled (see ``execute``)."""
+
+    steps: list[TraceStep] = field(default_factory=list)
+    reason: str = "done"
+    capped_tasks: int = 0
+
+    @property
+    def primitives(self) -> tuple[str, ...]:
+        return tuple(s.chain[-1] for s in self.steps)
+
+    @property
+    def collisions(self) -> int:
+        return sum(1 for s in self.steps if s.collided)
+
+
+class _Stop(Exception):
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+
+
+class Executor:
+    """Runs competences of ``hierarchy`` on ``sim`` within a budget of ``max_steps`` primitives."""
+
+    def __init__(
+        self,
+        hierarchy: Hierarchy,
+        sim: SimLike,
+        max_steps: int,
+        continuous: bool = False,
+        task_step_cap: int = TASK_STEP_CAP,
+    ) -> None:
+        self.hierarchy = hierarchy
+        self.sim = sim
+        self.max_steps = max_steps
+        self.continuous = continuous
+        self.task_step_cap = task_step_cap
+        self.trace = Trace()
+        self._idle_selections = 0
+
+    def run(self, action: str) -> Trace:
+        """Execute ``action`` (primitive or competence) until it ends or the budget is spent.
+
+        ``reason`` is "goal" when a task reached its goal, "done" when a primitive or sequence
+        finished, "steps" when the budget ran out (always, for a behaviour), "stalled" when
+        selections stopped executing primitives.
+        """
+        if not self.hierarchy.is_action(action):
+            raise ValidationError(
+                f"unknown action {action!r}; valid actions: {', '.join(self.hierarchy.actions())}"
+            )
+        try:
+            self._do(action, (), self.continuous)
+            level = self.hierarchy.competences.get(action)
+            self.trace.reason = "goal" if level is not None and level.level == "task" else "done"
+        except _Stop as stop:
+            self.trace.reason = stop.reason
+        return self.trace
+
+    def _do(self, action: str, chain: tuple[str, ...], continuous: bool) -> None:
+        if action in PRIMITIVES:
+            self._primitive(action, chain + (action,), continuous)
+            return
+        comp = self.hierarchy.competences[action]
+        if comp.level == "sequence":
+            for sub, sub_continuous in comp.steps:
+                self._do(sub, chain + (action,), sub_continuous or continuous)
+        elif comp.level == "task":
+            self._task(action, chain + (action,))
+        else:
+            self._behaviour(action, chain + (action,))
+
+    def _choose(self, label: str) -> str:
+        self._idle_selections += 1
+        if self._idle_selections > STALL_LIMIT:
+            raise _Stop("stalled")
+        state = [float(v) for v in self.sim.state_vector()]
+        return self.hierarchy.tables[label].predict([state])[0]
+
+    def _task(self, label: str, chain: tuple[str, ...]) -> None:
+        start = len(self.trace.steps)
+        while True:
+            choice = self._choose(label)
+            if choice == GOAL_LABEL:
+                return
+            if len(self.trace.steps) - start >= self.task_step_cap:
+                self.trace.capped_tasks += 1
+                return
+            self._do(choice, chain, self.continuous)
+
+    def _behaviour(self, label: str, chain: tuple[str, ...]) -> None:
+        while True:
+            choice = self._choose(label)
+            if choice == GOAL_LABEL:  # a behaviour has no goals; only reachable via bad data
+                raise _Stop("stalled")
+            self._do(choice, chain, self.continuous)
+
+    def _primitive(self, primitive: str, chain: tuple[str, ...], continuous: bool) -> None:
+        if len(self.trace.steps) >= self.max_steps:
+            raise _Stop("steps")
+        state = tuple(float(v) for v in self.sim.state_vector())
+        _, info = self.sim.step(primitive, continuous=continuous)
+        self.trace.steps.append(TraceStep(state, chain, bool(info.get("collided", False))))
+        self._idle_selections = 0
+
+
+def execute(
+    hierarchy: Hierarchy,
+    sim: SimLike,
+    action: str,
+    max_steps: int,
+    continuous: bool = False,
+    task_step_cap: int = TASK_STEP_CAP,
+) -> Trace:
+    """Run ``action`` on ``sim`` and return the trace (see ``Executor.run``)."""
+    return Executor(hierarchy, sim, max_steps, continuous, task_step_cap).run(action)
