@@ -1,0 +1,31 @@
+"""The store a command works on, opened once per invocation from the global ``--db``."""
+
+from __future__ import annotations
+
+import os
+
+import typer
+
+from robota_teach.storage.store import EventStore
+
+DEFAULT_DB = "robota-teach.db"
+DB_ENV = "ROBOTA_TEACH_DB"
+
+
+def db_target(ctx: typer.Context) -> str:
+    root = ctx.find_root()
+    obj = root.obj if isinstance(root.obj, dict) else {}
+    return str(obj.get("db") or os.environ.get(DB_ENV) or DEFAULT_DB)
+
+
+def get_store(ctx: typer.Context, create: bool = True) -> EventStore:
+    """Open (creating and upgrading if ``create``) the database named by ``--db``."""
+    root = ctx.find_root()
+    if not isinstance(root.obj, dict):
+        root.obj = {}
+    store = root.obj.get("store")
+    if store is None:
+        store = EventStore.open(db_target(ctx), create=create)
+        root.obj["store"] = store
+        root.call_on_close(store.close)
+    return store

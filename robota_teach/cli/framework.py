@@ -1,0 +1,102 @@
+"""What every command shares: error mapping, ``--version`` everywhere, output helpers.
+
+A :class:`RobotaTeachError` (bad input or data) becomes one ``Error: ...`` line on stderr and
+exit 1; click's usage errors exit 2. Any other exception is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from sqlalchemy.exc import OperationalError
+from typer.core import TyperGroup
+
+from robota_teach import __version__
+from robota_teach.core.errors import RobotaTeachError
+
+console = Console()
+err_console = Console(stderr=True)
+
+
+def print_version(ctx: typer.Context, value: bool) -> None:
+    if value and not ctx.resilient_parsing:
+        typer.echo(f"robota-teach {__version__}")
+        raise typer.Exit()
+
+
+def _version_option() -> Any:
+    """A ``--version`` option built by typer itself, to attach to every command."""
+    probe = typer.Typer()
+
+    @probe.command()
+    def _probe(
+        version: Annotated[
+            bool,
+            typer.Option("--version", callback=print_version, is_eager=True,
+                         help="Show the version and exit."),
+        ] = False,
+    ) -> None:
+        """Never run; only its option is used."""
+
+    option = next(p for p in typer.main.get_command(probe).params if p.name == "version")
+    option.expose_value = False
+    return option
+
+
+def _ensure_version_option(command: Any) -> None:
+    if not any(getattr(p, "name", None) == "version" for p in command.params):
+        command.params.append(_VERSION_OPTION)
+
+
+_VERSION_OPTION = _version_option()
+
+
+class CommandGroup(TyperGroup):
+    """A typer group whose commands all take ``--version`` and report errors in one line."""
+
+    def get_command(self, ctx: Any, cmd_name: str) -> Any:
+        command = super().get_command(ctx, cmd_name)
+        if command is not None:
+            _ensure_version_option(command)
+        return command
+
+    def invoke(self, ctx: Any) -> Any:
+        try:
+            return super().invoke(ctx)
+        except RobotaTeachError as exc:
+            fail(str(exc))
+        except OperationalError as exc:
+            fail(f"database error: {_first_line(exc)}")
+        except OSError as exc:
+            name = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+            fail(f"{exc.strerror or exc}{name}")
+
+
+def fail(message: str) -> None:
+    """Report one ``Error: ...`` line on stderr and exit 1."""
+    typer.echo(f"Error: {message}", err=True)
+    raise typer.Exit(1)
+
+
+def new_typer(help_text: str) -> typer.Typer:
+    return typer.Typer(
+        cls=CommandGroup,
+        help=help_text,
+        no_args_is_help=True,
+        pretty_exceptions_enable=False,
+        add_completion=False,
+        rich_markup_mode=None,
+    )
+
+
+def print_json(value: Any) -> None:
+    sys.stdout.write(json.dumps(value, sort_keys=True, indent=2) + "\n")
+
+
+def _first_line(exc: BaseException) -> str:
+    text = str(getattr(exc, "orig", None) or exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__

@@ -1,0 +1,46 @@
+"""The ``robota-teach`` command: teach robots by demonstration and inspect what they learned."""
+
+from __future__ import annotations
+
+import importlib
+from typing import Annotated
+
+import typer
+
+from robota_teach.cli import store_cmds, teach_cmds
+from robota_teach.cli.context import DB_ENV, DEFAULT_DB
+from robota_teach.cli.framework import new_typer, print_version
+
+app = new_typer(
+    "Teach robots by demonstration, keep every teaching act as an event, and inspect, diff "
+    "and replay what they learned."
+)
+
+
+@app.callback()
+def main(
+    ctx: typer.Context,
+    db: Annotated[
+        str | None,
+        typer.Option(
+            "--db", envvar=DB_ENV, metavar="PATH|URL",
+            help=f"SQLite file or SQLAlchemy URL [default: ./{DEFAULT_DB}]",
+        ),
+    ] = None,
+    version: Annotated[
+        bool,
+        typer.Option("--version", callback=print_version, is_eager=True,
+                     help="Show the version and exit."),
+    ] = False,
+) -> None:
+    ctx.obj = {"db": db}
+
+
+store_cmds.register(app)
+teach_cmds.register(app)
+for _module in ("khepera_cmds", "robota_cmds", "memory_cmds", "demo_cmds"):
+    try:
+        importlib.import_module(f"robota_teach.cli.{_module}").register(app)
+    except ModuleNotFoundError as exc:  # a command group not built yet
+        if exc.name != f"robota_teach.cli.{_module}":
+            raise

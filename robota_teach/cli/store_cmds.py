@@ -1,0 +1,141 @@
+"""Commands over the database itself: init, sessions, events, export and import."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+
+from robota_teach.cli.context import db_target, get_store
+from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.events import StoredEvent, encode
+from robota_teach.storage.database import describe
+from robota_teach.storage.schema import SCHEMA_VERSION
+from robota_teach.storage.transfer import export_lines, import_lines
+
+sessions_app = new_typer("List and inspect teaching sessions and recorded runs.")
+events_app = new_typer("Read the event log.")
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
+
+
+def register(app: typer.Typer) -> None:
+    app.command("init")(init)
+    app.command("export")(export)
+    app.command("import")(import_)
+    app.add_typer(sessions_app, name="sessions")
+    app.add_typer(events_app, name="events")
+
+
+def init(ctx: typer.Context) -> None:
+    """Create the database (or upgrade an older one in place)."""
+    get_store(ctx, create=True)
+    console.print(f"Database {describe(db_target(ctx))} is ready (schema version {SCHEMA_VERSION}).")
+
+
+@sessions_app.command("list")
+def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
+    """List every session: teaching sessions and recorded runs."""
+    store = get_store(ctx, create=False)
+    counts = store.event_counts()
+    rows = [{**s.to_dict(), "events": counts.get(s.name, 0)} for s in store.list_sessions()]
+    if as_json:
+        print_json(rows)
+        return
+    table = Table("name", "robot", "kind", "seed", "events", "created")
+    for r in rows:
+        kind = r["kind"] if not r["parent"] else f"{r['kind']} of {r['parent']}"
+        table.add_row(r["name"], r["robot"], kind, str(r["seed"]), str(r["events"]),
+                      r["created_at"][:19])
+    console.print(table)
+
+
+@sessions_app.command("show")
+def sessions_show(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="Session name.")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Show one session: its settings and a count of its events by type."""
+    store = get_store(ctx, create=False)
+    info = store.get_session(session)
+    by_type: dict[str, int] = {}
+    for stored in store.read_stream(session):
+        by_type[stored.event_type] = by_type.get(stored.event_type, 0) + 1
+    data = {**info.to_dict(), "events": sum(by_type.values()), "events_by_type": by_type}
+    if as_json:
+        print_json(data)
+        return
+    for key in ("name", "robot", "kind", "parent", "seed", "created_at", "events"):
+        console.print(f"[bold]{key}[/bold]: {data[key]}")
+    console.print(f"[bold]settings[/bold]: {json.dumps(info.settings, sort_keys=True)[:300]}")
+    table = Table("event type", "count")
+    for name, count in sorted(by_type.items()):
+        table.add_row(name, str(count))
+    console.print(table)
+
+
+@events_app.command("list")
+def events_list(
+    ctx: typer.Context,
+    session: Annotated[str | None, typer.Option("--session", help="Only this session.")] = None,
+    event_type: Annotated[str | None, typer.Option("--type", help="Only this event type.")] = None,
+    after: Annotated[int, typer.Option("--after", min=0, help="Only after this position.")] = 0,
+    limit: Annotated[int | None, typer.Option("--limit", min=1, help="At most N events.")] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """List stored events in position order."""
+    store = get_store(ctx, create=False)
+    if session is not None:
+        store.get_session(session)
+    events = store.read_all(after=after, limit=limit, stream=session, event_type=event_type)
+    if as_json:
+        print_json([_event_dict(e) for e in events])
+        return
+    table = Table("pos", "session", "ver", "type", "tick", "payload")
+    for e in events:
+        table.add_row(str(e.position), e.stream, str(e.version), e.event_type, str(e.tick),
+                      _short(encode(e.event)))
+    console.print(table)
+
+
+def export(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="Session to export.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="JSON Lines file to write.")],
+) -> None:
+    """Export a session's events to a JSON Lines file (a header line, then one event a line)."""
+    store = get_store(ctx, create=False)
+    lines = list(export_lines(store, session))
+    output.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
+    console.print(f"Exported {len(lines) - 1} events of {session!r} to {output}.")
+
+
+def import_(
+    ctx: typer.Context,
+    file: Annotated[Path, typer.Argument(help="A file written by `robota-teach export`.")],
+) -> None:
+    """Import an exported session: all of it, or nothing if it conflicts or is malformed."""
+    try:
+        text = file.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise ValidationError(f"{file} is not a robota-teach export (not UTF-8 text)") from None
+    store = get_store(ctx, create=True)
+    info = import_lines(store, text.splitlines(), source=str(file))
+    console.print(f"Imported session {info.name!r} ({info.robot}).")
+
+
+def _event_dict(e: StoredEvent) -> dict[str, Any]:
+    return {
+        "position": e.position, "session": e.stream, "version": e.version,
+        "type": e.event_type, "schema_version": e.schema_version, "tick": e.tick,
+        "recorded_at": e.recorded_at, "payload": e.event.to_payload(),
+    }
+
+
+def _short(text: str, width: int = 80) -> str:
+    return text if len(text) <= width else text[: width - 1] + "…"

@@ -1,0 +1,190 @@
+"""Commands shared by both robots; each dispatches on the session's robot kind."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from robota_teach.app.lessons import builtin_lessons, find_lesson, robot_module
+from robota_teach.cli.context import get_store
+from robota_teach.cli.framework import console, err_console, new_typer, print_json
+from robota_teach.core.errors import ValidationError
+
+session_app = new_typer("Create teaching sessions (and list or show them, like `sessions`).")
+lesson_app = new_typer("List and run built-in or user-written lessons.")
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
+ProgressFn = Callable[[str, int, int], None]
+
+
+def register(app: typer.Typer) -> None:
+    from robota_teach.cli.store_cmds import sessions_list, sessions_show
+
+    session_app.command("list")(sessions_list)
+    session_app.command("show")(sessions_show)
+    app.add_typer(session_app, name="session")
+    app.add_typer(lesson_app, name="lesson")
+    app.command("run")(run)
+    app.command("evaluate")(evaluate)
+
+
+@session_app.command("new")
+def session_new(
+    ctx: typer.Context,
+    name: Annotated[str, typer.Argument(help="Name of the new session.")],
+    robot: Annotated[str, typer.Option("--robot", help="khepera or robota.")],
+    world: Annotated[
+        str | None, typer.Option("--world", help="Khepera: built-in world name or a world file.")
+    ] = None,
+    keys: Annotated[int, typer.Option("--keys", min=1, help="Robota: keyboard size.")] = 8,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+) -> None:
+    """Start a teaching session for a robot, in a fresh simulated world."""
+    module = robot_module(robot)
+    store = get_store(ctx)
+    if robot == "khepera":
+        info = module.new_session(store, name, seed, world)
+    else:
+        if world is not None:
+            raise ValidationError("--world applies to a khepera session only")
+        info = module.new_session(store, name, seed, keys)
+    console.print(f"Session {info.name!r} ({info.robot}, seed {info.seed}) created.")
+
+
+@lesson_app.command("list")
+def lesson_list(as_json: JsonFlag = False) -> None:
+    """List the built-in lessons and the robot each one teaches."""
+    lessons = [h.to_dict() for h in builtin_lessons()]
+    if as_json:
+        print_json(lessons)
+        return
+    table = Table("name", "robot", "description")
+    for lesson in lessons:
+        table.add_row(lesson["name"], lesson["robot"], lesson["description"])
+    console.print(table)
+
+
+@lesson_app.command("run")
+def lesson_run(
+    ctx: typer.Context,
+    lesson: Annotated[str, typer.Argument(help="Built-in lesson name or a lesson .toml file.")],
+    session: Annotated[
+        str | None, typer.Option("--session", help="Session name (default: the lesson's).")
+    ] = None,
+    seed: Annotated[int | None, typer.Option("--seed", help="Override the lesson's seed.")] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Teach a lesson with its scripted teacher and print the teaching effort."""
+    header = find_lesson(lesson)
+    module = robot_module(header.robot)
+    store = get_store(ctx)
+    with progress_bar(f"teaching {header.name}") as progress:
+        report = module.run_lesson(store, header.path, session, seed, progress=progress)
+    if as_json:
+        print_json(report)
+        return
+    render_effort(report)
+
+
+def run(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A teaching session.")],
+    competence: Annotated[
+        str | None, typer.Argument(help="Khepera: competence to run (default: top behaviour).")
+    ] = None,
+    world: Annotated[str | None, typer.Option("--world", help="Khepera: world to run in.")] = None,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the run's world.")] = 0,
+    steps: Annotated[int, typer.Option("--steps", min=1, help="Khepera: step budget.")] = 400,
+    trigger: Annotated[
+        str | None, typer.Option("--trigger", help="Robota: key:K, touch:SWITCH or show:MOVE.")
+    ] = None,
+    plot: Annotated[Path | None, typer.Option("--plot", help="Draw the run to a PNG.")] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Execute what a session learned, recording the run as its own stream of events."""
+    store = get_store(ctx, create=False)
+    info = store.get_session(session)
+    module = robot_module(info.robot)
+    if info.robot == "khepera":
+        if trigger is not None:
+            raise ValidationError("--trigger applies to a robota session only")
+        result = module.run(store, session, competence, world, seed, steps, plot)
+    else:
+        if trigger is None:
+            raise ValidationError("a robota run needs --trigger key:K, touch:SWITCH or show:MOVE")
+        if competence is not None or world is not None:
+            raise ValidationError("COMPETENCE and --world apply to a khepera session only")
+        result = module.run(store, session, trigger, plot)
+    print_json(result) if as_json else render_mapping(result)
+
+
+def evaluate(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A teaching session.")],
+    competence: Annotated[
+        str | None, typer.Argument(help="Khepera: competence (default: top behaviour).")
+    ] = None,
+    trials: Annotated[int, typer.Option("--trials", min=1, help="Khepera: random worlds.")] = 50,
+    seed: Annotated[int, typer.Option("--seed", help="Seed of the random worlds.")] = 0,
+    as_json: JsonFlag = False,
+) -> None:
+    """Measure what a session learned: success rate over trials."""
+    store = get_store(ctx, create=False)
+    info = store.get_session(session)
+    module = robot_module(info.robot)
+    if info.robot == "khepera":
+        result = module.evaluate(store, session, competence, trials, seed)
+    else:
+        result = module.evaluate(store, session)
+    print_json(result) if as_json else render_mapping(result)
+
+
+@contextmanager
+def progress_bar(label: str) -> Iterator[ProgressFn]:
+    """A live progress display on stderr; the callback takes (stage, done, total)."""
+    with Progress(
+        TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+        console=err_console, transient=True,
+    ) as bar:
+        task = bar.add_task(label, total=None)
+
+        def update(stage: str, done: int, total: int) -> None:
+            bar.update(task, description=f"{label}: {stage}", completed=done, total=total or None)
+
+        yield update
+
+
+def render_effort(report: dict[str, Any]) -> None:
+    console.print(f"Lesson {report.get('lesson')!r} taught in session {report.get('session')!r}.")
+    effort = report.get("effort", {})
+    if effort and all(isinstance(v, dict) for v in effort.values()):
+        columns = sorted({k for v in effort.values() for k in v})
+        table = Table("competence", *columns, title="teaching effort")
+        for name, row in effort.items():
+            table.add_row(name, *(str(row.get(c, "")) for c in columns))
+        console.print(table)
+    rest = {k: v for k, v in report.items() if k not in ("effort", "lesson", "session")}
+    if effort and not all(isinstance(v, dict) for v in effort.values()):
+        rest["effort"] = effort
+    render_mapping(rest)
+
+
+def render_mapping(data: dict[str, Any]) -> None:
+    table = Table("field", "value", show_header=False)
+    for key, value in data.items():
+        text = value if isinstance(value, str) else _compact(value)
+        table.add_row(key, text)
+    console.print(table)
+
+
+def _compact(value: Any) -> str:
+    import json
+
+    text = json.dumps(value, sort_keys=True)
+    return text if len(text) <= 200 else text[:199] + "…"
