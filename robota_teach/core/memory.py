@@ -1,0 +1,350 @@
+"""kNN memory tables with the semantics of TiMBL's IB1 (``timbl -a0 -mN -w ig -k K``).
+
+A :class:`MemoryTable` holds numeric feature rows with a class label each, in insertion order.
+Weights are TiMBL's information gain with B = 20 bins (see :mod:`memory_stats`); queries follow
+TiMBL's distance levels and tie rules (see :mod:`memory_search` and ``docs/knn.md``). The table
+is pure: no I/O, and equal contents give equal state.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.memory_search import Level, Snapshot, Vote, vote
+from robota_teach.core.memory_stats import (
+    DEFAULT_BINS,
+    EPSILON,
+    FeatureCounts,
+    entropy_of,
+    gain_and_ratio,
+    timbl_permutation,
+)
+
+MAX_K = 5
+# (rows below this size, k): the k rule. Tables of 1000 rows or more use MAX_K.
+K_RULE: tuple[tuple[int, int], ...] = ((30, 1), (100, 2), (300, 3), (1000, 4))
+
+
+def k_for_size(n_rows: int) -> int:
+    """The documented k rule: 1 for small tables, rising to 5 as the table grows."""
+    for limit, k in K_RULE:
+        if n_rows < limit:
+            return k
+    return MAX_K
+
+
+@dataclass(frozen=True)
+class Neighbour:
+    """A table row that falls in one of the k nearest distance levels of a query."""
+
+    index: int
+    features: tuple[float, ...]
+    label: str
+    distance: float
+    level: int  # 1 = the nearest level
+
+
+@dataclass(frozen=True)
+class ExplainedRow:
+    index: int
+    features: tuple[float, ...]
+    label: str
+    distance: float
+    contributions: tuple[float, ...]  # w_i * |x_i - s_i| / range_i, per feature
+
+
+@dataclass(frozen=True)
+class ExplainedLevel:
+    level: int
+    distance: float
+    rows: tuple[ExplainedRow, ...]
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """Why a query got its label: the voting levels, the votes and the weights."""
+
+    label: str
+    k: int
+    votes: dict[str, int]
+    tie_break: str | None  # None, "k+1 levels", "table frequency" or "first seen"
+    levels: tuple[ExplainedLevel, ...]
+    weights: dict[str, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able form (tuples become lists)."""
+        return asdict(self)
+
+
+class MemoryTable:
+    """A kNN memory table: rows of numeric features with labels, queried like TiMBL IB1."""
+
+    def __init__(self, feature_names: Sequence[str], k: int | None = None) -> None:
+        names = tuple(feature_names)
+        if not names or not all(isinstance(name, str) and name for name in names):
+            raise ValidationError("a memory table needs one or more non-empty feature names")
+        if len(set(names)) != len(names):
+            raise ValidationError(f"duplicate feature names in {list(names)}")
+        self._names = names
+        self._k = _check_k(k)
+        self._data = np.empty((16, len(names)), dtype=float)
+        self._class_of_row = np.empty(16, dtype=np.int64)
+        self._n = 0
+        self._row_labels: list[str] = []
+        self._classes: list[str] = []
+        self._class_index: dict[str, int] = {}
+        self._class_totals: list[int] = []
+        self._counts = [FeatureCounts() for _ in names]
+        self._snapshot: Snapshot | None = None
+
+    # ----------------------------------------------------------------- contents
+    @property
+    def feature_names(self) -> tuple[str, ...]:
+        return self._names
+
+    @property
+    def k(self) -> int | None:
+        """The explicit k of this table, or None when the k rule applies."""
+        return self._k
+
+    @property
+    def labels(self) -> list[str]:
+        """The distinct labels, in the order they were first added."""
+        return list(self._classes)
+
+    def __len__(self) -> int:
+        return self._n
+
+    def rows(self) -> list[tuple[tuple[float, ...], str]]:
+        """Every row as (features, label), in insertion order."""
+        data = self._data[: self._n].tolist()
+        return [(tuple(v), label) for v, label in zip(data, self._row_labels, strict=True)]
+
+    def effective_k(self) -> int:
+        return self._k if self._k is not None else k_for_size(self._n)
+
+    # ----------------------------------------------------------------- adding
+    def add(self, features: Sequence[float], label: str) -> None:
+        self.add_many([features], [label])
+
+    def add_many(self, X: Iterable[Sequence[float]] | np.ndarray, labels: Sequence[str]) -> None:
+        """Append rows in order; nothing is added if any row is invalid."""
+        matrix = self._check_rows(X)
+        label_list = list(labels)
+        if len(label_list) != len(matrix):
+            raise ValidationError(f"{len(matrix)} rows but {len(label_list)} labels")
+        for label in label_list:
+            _check_label(label)
+        if not len(matrix):
+            return
+        class_ids = np.array([self._class_id(label) for label in label_list], dtype=np.int64)
+        self._grow(len(matrix))
+        self._data[self._n : self._n + len(matrix)] = matrix
+        self._class_of_row[self._n : self._n + len(matrix)] = class_ids
+        self._n += len(matrix)
+        self._row_labels.extend(label_list)
+        if len(matrix) == 1:
+            for j, counts in enumerate(self._counts):
+                counts.add(float(matrix[0, j]), int(class_ids[0]))
+        else:
+            for j, counts in enumerate(self._counts):
+                counts.add_many(matrix[:, j], class_ids)
+        self._snapshot = None
+
+    # ----------------------------------------------------------------- weights
+    def feature_weights(self) -> np.ndarray:
+        """Information gain of each feature (TiMBL ``-w ig``, numeric, B = 20)."""
+        return self._fitted().weights.copy()
+
+    # ----------------------------------------------------------------- queries
+    def predict(self, X: Iterable[Sequence[float]] | np.ndarray, k: int | None = None) -> list[str]:
+        """The TiMBL label of each query row, in order."""
+        queries = self._check_rows(X)
+        if not len(queries):
+            return []
+        use_k = self._query_k(k)
+        snap = self._fitted()
+        all_levels = snap.levels(queries, use_k + 1)
+        totals = snap.class_totals
+        return [
+            self._classes[vote(levels, use_k, snap.class_of_row, totals).winner]
+            for levels in all_levels
+        ]
+
+    def neighbours(self, x: Sequence[float], k: int | None = None) -> list[Neighbour]:
+        """The rows of the k nearest distance levels, nearest level first, by row index."""
+        query = self._check_queries([x])
+        use_k = self._query_k(k)
+        levels = self._fitted().levels(query, use_k)[0]
+        return [
+            Neighbour(int(i), self._row(int(i)), self._row_labels[int(i)], float(d), number)
+            for number, level in enumerate(levels, start=1)
+            for i, d in zip(level.rows, level.distances, strict=True)
+        ]
+
+    def explain(self, x: Sequence[float], k: int | None = None) -> Explanation:
+        """The label chosen for x, with the levels that voted and each feature's part."""
+        query = self._check_queries([x])
+        use_k = self._query_k(k)
+        snap = self._fitted()
+        levels = snap.levels(query, use_k + 1)[0]
+        result = vote(levels, use_k, snap.class_of_row, snap.class_totals)
+        voting = levels[: use_k + 1] if result.tie_break == "k+1 levels" else levels[:use_k]
+        return Explanation(
+            label=self._classes[result.winner],
+            k=use_k,
+            votes=self._votes(voting, result),
+            tie_break=result.tie_break,
+            levels=tuple(
+                self._explain_level(snap, query[0], level, number)
+                for number, level in enumerate(voting, start=1)
+            ),
+            weights=dict(zip(self._names, snap.weights.tolist(), strict=True)),
+        )
+
+    # ----------------------------------------------------------------- state
+    def to_state(self) -> dict[str, Any]:
+        """JSON-able state; equal tables give equal state."""
+        return {
+            "feature_names": list(self._names),
+            "k": self._k,
+            "rows": self._data[: self._n].tolist(),
+            "labels": list(self._row_labels),
+        }
+
+    @classmethod
+    def from_state(cls, state: dict[str, Any]) -> MemoryTable:
+        try:
+            table = cls(state["feature_names"], state.get("k"))
+            rows, labels = state["rows"], state["labels"]
+        except (KeyError, TypeError) as exc:
+            raise ValidationError(f"invalid memory table state: {exc}") from exc
+        if rows:
+            table.add_many(rows, labels)
+        return table
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MemoryTable):
+            return NotImplemented
+        return self.to_state() == other.to_state()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return f"MemoryTable({len(self._names)} features, {self._n} rows, k={self._k})"
+
+    # ----------------------------------------------------------------- internals
+    def _fitted(self) -> Snapshot:
+        if self._n == 0:
+            raise ValidationError("the memory table is empty")
+        if self._snapshot is None:
+            self._snapshot = self._build_snapshot()
+        return self._snapshot
+
+    def _build_snapshot(self) -> Snapshot:
+        totals = np.asarray(self._class_totals, dtype=np.int64)
+        db_entropy = entropy_of(totals)
+        gains, ratios, ranges = [], [], []
+        for counts in self._counts:
+            gain, ratio = gain_and_ratio(counts.binned_counts(DEFAULT_BINS), db_entropy, self._n)
+            low, high = counts.minmax()
+            gains.append(gain)
+            ratios.append(ratio)
+            ranges.append(high - low)
+        range_array = np.asarray(ranges, dtype=float)
+        return Snapshot(
+            rows=self._data[: self._n],
+            class_of_row=self._class_of_row[: self._n],
+            class_totals=totals,
+            weights=np.asarray(gains, dtype=float),
+            ranges=range_array,
+            overlap=np.abs(range_array) < EPSILON,
+            permutation=timbl_permutation(ratios, [c.n_distinct for c in self._counts]),
+        )
+
+    def _row(self, index: int) -> tuple[float, ...]:
+        return tuple(self._data[index].tolist())
+
+    def _votes(self, levels: list[Level], result: Vote) -> dict[str, int]:
+        members = np.concatenate([level.rows for level in levels])
+        counts = np.bincount(self._class_of_row[members], minlength=len(self._classes))
+        return {self._classes[c]: int(counts[c]) for c in np.flatnonzero(counts)}
+
+    def _explain_level(
+        self, snap: Snapshot, query: np.ndarray, level: Level, number: int
+    ) -> ExplainedLevel:
+        rows = tuple(
+            ExplainedRow(
+                index=int(i),
+                features=self._row(int(i)),
+                label=self._row_labels[int(i)],
+                distance=float(d),
+                contributions=tuple(snap.contributions(query, self._data[int(i)])),
+            )
+            for i, d in zip(level.rows, level.distances, strict=True)
+        )
+        return ExplainedLevel(level=number, distance=level.distance, rows=rows)
+
+    def _class_id(self, label: str) -> int:
+        index = self._class_index.get(label)
+        if index is None:
+            index = len(self._classes)
+            self._class_index[label] = index
+            self._classes.append(label)
+            self._class_totals.append(0)
+        self._class_totals[index] += 1
+        return index
+
+    def _grow(self, extra: int) -> None:
+        needed = self._n + extra
+        if needed <= len(self._data):
+            return
+        capacity = max(needed, 2 * len(self._data))
+        data = np.empty((capacity, len(self._names)), dtype=float)
+        data[: self._n] = self._data[: self._n]
+        classes = np.empty(capacity, dtype=np.int64)
+        classes[: self._n] = self._class_of_row[: self._n]
+        self._data, self._class_of_row = data, classes
+
+    def _check_rows(self, X: Iterable[Sequence[float]] | np.ndarray) -> np.ndarray:
+        try:
+            matrix = np.array(X if isinstance(X, np.ndarray) else list(X), dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise ValidationError(f"feature rows must be numbers: {exc}") from exc
+        if matrix.size == 0:
+            return np.empty((0, len(self._names)))
+        if matrix.ndim != 2 or matrix.shape[1] != len(self._names):
+            raise ValidationError(
+                f"expected rows of {len(self._names)} features ({', '.join(self._names)}), "
+                f"got shape {matrix.shape}"
+            )
+        if not np.isfinite(matrix).all():
+            raise ValidationError("feature values must be finite numbers")
+        return matrix + 0.0  # -0.0 becomes 0.0, as one value
+
+    def _check_queries(self, X: Iterable[Sequence[float]] | np.ndarray) -> np.ndarray:
+        queries = self._check_rows(X)
+        if not len(queries):
+            raise ValidationError("no query rows given")
+        return queries
+
+    def _query_k(self, k: int | None) -> int:
+        return _check_k(k) or self.effective_k()
+
+
+def _check_k(k: int | None) -> int | None:
+    if k is None:
+        return None
+    if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
+        raise ValidationError(f"k must be a positive integer, got {k!r}")
+    return int(k)
+
+
+def _check_label(label: object) -> None:
+    if not isinstance(label, str) or not label:
+        raise ValidationError(f"a label must be a non-empty string, got {label!r}")

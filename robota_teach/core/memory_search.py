@@ -1,0 +1,193 @@
+"""Exact TiMBL IB1 neighbour levels and votes over a fitted snapshot of a memory table.
+
+Distances are computed with TiMBL's own arithmetic: for each feature, in the instance-tree
+order, ``|(x - s) / range| * w`` is added to a running sum (features whose range is below
+DBL_EPSILON use the overlap metric instead: ``w`` if the values differ, else 0). Rows whose
+distances differ by less than DBL_EPSILON form one *level*. A scikit-learn KD-tree over the rows
+scaled by ``w / range`` (Manhattan) proposes candidates; a candidate set is only used when it
+provably holds every row of the levels asked for, otherwise the search widens and finally falls
+back to brute force.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from sklearn.neighbors import NearestNeighbors
+
+from robota_teach.core.memory_stats import EPSILON
+
+BRUTE_FORCE_ROWS = 4096  # at or below this many rows a query batch is answered by brute force
+BRUTE_FORCE_SINGLE = 32768  # ... and a batch of at most SMALL_BATCH queries up to this many
+SMALL_BATCH = 4
+_FIRST_CANDIDATES = 32
+_RELATIVE_MARGIN = 1e-9
+
+
+@dataclass(frozen=True)
+class Level:
+    """One distance level: the rows (ascending index) at that distance."""
+
+    distance: float
+    rows: np.ndarray
+    distances: np.ndarray
+
+
+@dataclass
+class Snapshot:
+    """What a query needs, frozen at one table version."""
+
+    rows: np.ndarray
+    class_of_row: np.ndarray
+    class_totals: np.ndarray
+    weights: np.ndarray
+    ranges: np.ndarray
+    overlap: np.ndarray
+    permutation: list[int]
+    _tree: NearestNeighbors | None = None
+    _scale: np.ndarray | None = None
+
+    def exact_distances(self, query: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        """TiMBL distances from one query (F,) to rows (..., F), summed in tree order."""
+        total = np.zeros(rows.shape[:-1], dtype=float)
+        for j in self.permutation:
+            if self.overlap[j]:
+                total += (rows[..., j] != query[..., j]) * self.weights[j]
+            else:
+                total += np.abs((query[..., j] - rows[..., j]) / self.ranges[j]) * self.weights[j]
+        return total
+
+    def contributions(self, query: np.ndarray, row: np.ndarray) -> list[float]:
+        """Each feature's term of the distance between a query and one row."""
+        terms = []
+        for j in range(len(query)):
+            if self.overlap[j]:
+                terms.append(float(self.weights[j]) if row[j] != query[j] else 0.0)
+            else:
+                terms.append(float(abs((query[j] - row[j]) / self.ranges[j]) * self.weights[j]))
+        return terms
+
+    def tree(self) -> NearestNeighbors:
+        if self._tree is None:
+            safe_ranges = np.where(self.overlap, 1.0, self.ranges)
+            scale = np.where(self.overlap, 0.0, np.maximum(self.weights, 0.0) / safe_ranges)
+            self._scale = scale
+            self._tree = NearestNeighbors(algorithm="kd_tree", metric="manhattan")
+            self._tree.fit(self.rows * scale)
+        return self._tree
+
+    def levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
+        """The first ``n_levels`` distance levels of each query (fewer if the table has fewer)."""
+        n = len(self.rows)
+        if n <= BRUTE_FORCE_ROWS or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE):
+            return [self._brute_levels(q, n_levels) for q in queries]
+        return self._tree_levels(queries, n_levels)
+
+    def _brute_levels(self, query: np.ndarray, n_levels: int) -> list[Level]:
+        distances = self.exact_distances(query, self.rows)
+        n = len(distances)
+        take = min(n, _FIRST_CANDIDATES)
+        while True:
+            candidates = (
+                np.arange(n) if take >= n else np.argpartition(distances, take - 1)[:take]
+            )
+            found = group_levels(candidates, distances[candidates], n_levels)
+            if take >= n:
+                return found
+            boundary = float(distances[candidates].max())
+            if len(found) == n_levels and boundary - found[-1].distance >= EPSILON:
+                return found
+            take *= 4
+
+    def _tree_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
+        tree = self.tree()
+        assert self._scale is not None
+        scaled = queries * self._scale
+        n = len(self.rows)
+        take = min(n, max(_FIRST_CANDIDATES, 4 * n_levels))
+        results: list[list[Level] | None] = [None] * len(queries)
+        pending = np.arange(len(queries))
+        while len(pending) and take < n // 4:
+            approx, index = tree.kneighbors(scaled[pending], n_neighbors=take)
+            exact = self.exact_distances(queries[pending][:, None, :], self.rows[index])
+            still = []
+            for row, q in enumerate(pending):
+                found = group_levels(index[row], exact[row], n_levels)
+                last = found[-1].distance
+                margin = _RELATIVE_MARGIN * abs(last) + 4 * EPSILON
+                if len(found) == n_levels and approx[row, -1] > last + margin:
+                    results[q] = found
+                else:
+                    still.append(q)
+            pending = np.asarray(still, dtype=np.int64)
+            take *= 4
+        for q in pending:
+            results[q] = self._brute_levels(queries[q], n_levels)
+        return [found for found in results if found is not None]
+
+
+def group_levels(candidates: np.ndarray, distances: np.ndarray, n_levels: int) -> list[Level]:
+    """Split candidates into TiMBL levels: a level holds rows within DBL_EPSILON of its first."""
+    order = np.lexsort((candidates, distances))
+    sorted_d = distances[order]
+    sorted_rows = candidates[order]
+    levels: list[Level] = []
+    start = 0
+    while start < len(sorted_d) and len(levels) < n_levels:
+        first = sorted_d[start]
+        end = int(np.searchsorted(sorted_d, first + EPSILON, side="left"))
+        end = max(end, start + 1)
+        while end < len(sorted_d) and sorted_d[end] - first < EPSILON:
+            end += 1
+        while end > start + 1 and sorted_d[end - 1] - first >= EPSILON:
+            end -= 1
+        members = np.argsort(sorted_rows[start:end], kind="stable")
+        levels.append(
+            Level(
+                distance=float(first),
+                rows=sorted_rows[start:end][members],
+                distances=sorted_d[start:end][members],
+            )
+        )
+        start = end
+    return levels
+
+
+@dataclass(frozen=True)
+class Vote:
+    """Outcome of TiMBL's vote: the winner, the counts of the k levels, how a tie was broken."""
+
+    winner: int
+    counts: np.ndarray
+    tie_break: str | None  # None, "k+1 levels", "table frequency" or "first seen"
+
+
+def vote(levels: list[Level], k: int, class_of_row: np.ndarray, totals: np.ndarray) -> Vote:
+    """Majority over the first k levels; a tie is re-voted over k+1 levels, and if that is
+    still tied the k-level winner stands: the tied class most frequent in the table, then the
+    one seen first."""
+    n_classes = len(totals)
+    counts = _count(levels[:k], class_of_row, n_classes)
+    winner, tied = _best(counts, totals)
+    if len(tied) == 1:
+        return Vote(winner, counts, None)
+    wider = _count(levels[: k + 1], class_of_row, n_classes)
+    wider_winner, wider_tied = _best(wider, totals)
+    if len(wider_tied) == 1:
+        return Vote(wider_winner, counts, "k+1 levels")
+    top = totals[tied].max()
+    by_frequency = int(np.count_nonzero(totals[tied] == top)) == 1
+    return Vote(winner, counts, "table frequency" if by_frequency else "first seen")
+
+
+def _count(levels: list[Level], class_of_row: np.ndarray, n_classes: int) -> np.ndarray:
+    if not levels:
+        return np.zeros(n_classes, dtype=np.int64)
+    members = np.concatenate([level.rows for level in levels])
+    return np.bincount(class_of_row[members], minlength=n_classes)
+
+
+def _best(counts: np.ndarray, totals: np.ndarray) -> tuple[int, np.ndarray]:
+    tied = np.flatnonzero(counts == counts.max())
+    return int(tied[np.argmax(totals[tied])]), tied
