@@ -34,7 +34,8 @@ def register(app: typer.Typer) -> None:
 def init(ctx: typer.Context) -> None:
     """Create the database (or upgrade an older one in place)."""
     get_store(ctx, create=True)
-    console.print(f"Database {describe(db_target(ctx))} is ready (schema version {SCHEMA_VERSION}).")
+    where = describe(db_target(ctx))
+    console.print(f"Database {where} is ready (schema version {SCHEMA_VERSION}).")
 
 
 @sessions_app.command("list")

@@ -107,9 +107,9 @@ class EventStore:
         current = _stream_version(conn, stream)
         if expected_version is not None and current != expected_version:
             raise ConcurrencyConflictError(stream, expected_version, current)
-        head = conn.execute(select(func.coalesce(func.max(schema.events.c.position), 0))).scalar()
+        head = _head_position(conn)
         rows = [
-            (int(head) + n + 1, stream, current + n + 1, raw.event_type, raw.schema_version,
+            (head + n + 1, stream, current + n + 1, raw.event_type, raw.schema_version,
              raw.payload, raw.tick, raw.recorded_at)
             for n, raw in enumerate(raws)
         ]
@@ -144,7 +144,8 @@ class EventStore:
         """Register a session and append its ``SessionStarted`` (plus ``first_events``)."""
         validate_session_name(name)
         if robot not in ROBOT_KINDS:
-            raise ValidationError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOT_KINDS)}")
+            kinds = ", ".join(ROBOT_KINDS)
+            raise ValidationError(f"unknown robot {robot!r}; choose one of {kinds}")
         settings = dict(settings or {})
         started = SessionStarted(name, robot, seed, kind, parent, settings)
         raws = self._encode([started, *first_events])
@@ -165,6 +166,43 @@ class EventStore:
             {**info.to_dict(), "settings": json.dumps(info.settings, sort_keys=True)},
         )
 
+    # ---- projection tracking ---------------------------------------------------------------
+
+    def save_projection(self, conn: Connection, name: str, position: int, state: str) -> None:
+        """Record a projection's state and last applied position, in the caller's transaction."""
+        table = schema.projections
+        conn.execute(table.delete().where(table.c.name == name))
+        conn.execute(table.insert(), {"name": name, "position": position, "state": state})
+
+    def load_projection(self, name: str) -> tuple[int, str] | None:
+        """The stored ``(position, state)`` of a projection, or None if it was never saved."""
+        table = schema.projections
+        with self.engine.connect() as conn:
+            row = conn.execute(
+                select(table.c.position, table.c.state).where(table.c.name == name)
+            ).first()
+        return None if row is None else (int(row.position), row.state)
+
+    def save_checkpoint(self, conn: Connection, name: str, position: int, state: str) -> None:
+        table = schema.checkpoints
+        conn.execute(
+            table.delete().where((table.c.projection == name) & (table.c.position == position))
+        )
+        conn.execute(table.insert(), {"projection": name, "position": position, "state": state})
+
+    def nearest_checkpoint(self, name: str, at: int) -> tuple[int, str] | None:
+        """The latest checkpoint of ``name`` at or before position ``at``."""
+        table = schema.checkpoints
+        query = (
+            select(table.c.position, table.c.state)
+            .where((table.c.projection == name) & (table.c.position <= at))
+            .order_by(table.c.position.desc())
+            .limit(1)
+        )
+        with self.engine.connect() as conn:
+            row = conn.execute(query).first()
+        return None if row is None else (int(row.position), row.state)
+
     # ---- reading ---------------------------------------------------------------------------
 
     def get_session(self, name: str) -> SessionInfo:
@@ -177,7 +215,8 @@ class EventStore:
         return _session(row)
 
     def list_sessions(self, kind: str | None = None) -> list[SessionInfo]:
-        query = select(schema.sessions).order_by(schema.sessions.c.created_at, schema.sessions.c.name)
+        cols = schema.sessions.c
+        query = select(schema.sessions).order_by(cols.created_at, cols.name)
         if kind is not None:
             query = query.where(schema.sessions.c.kind == kind)
         with self.engine.connect() as conn:
@@ -189,9 +228,7 @@ class EventStore:
 
     def head_position(self) -> int:
         with self.engine.connect() as conn:
-            return int(
-                conn.execute(select(func.coalesce(func.max(schema.events.c.position), 0))).scalar()
-            )
+            return _head_position(conn)
 
     def event_counts(self) -> dict[str, int]:
         query = select(schema.events.c.stream, func.count()).group_by(schema.events.c.stream)
@@ -237,6 +274,11 @@ def _stream_version(conn: Connection, stream: str) -> int:
     query = select(func.coalesce(func.max(schema.events.c.version), 0)).where(
         schema.events.c.stream == stream
     )
+    return int(conn.execute(query).scalar() or 0)
+
+
+def _head_position(conn: Connection) -> int:
+    query = select(func.coalesce(func.max(schema.events.c.position), 0))
     return int(conn.execute(query).scalar() or 0)
 
 
