@@ -59,3 +59,16 @@ def any_url(request: pytest.FixtureRequest, tmp_path: Path) -> str:
     if request.param == "sqlite":
         return str(tmp_path / "contract.db")
     return str(request.getfixturevalue("pg_url"))
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo):  # type: ignore[no-untyped-def]
+    """In CI (``ROBOTA_TEACH_REQUIRE_BACKENDS=1``) a PostgreSQL or TiMBL skip is a failure."""
+    outcome = yield
+    report = outcome.get_result()
+    if not (os.environ.get("ROBOTA_TEACH_REQUIRE_BACKENDS") and report.skipped):
+        return
+    reason = str(call.excinfo.value) if call.excinfo else str(report.longrepr)
+    if "PostgreSQL" in reason or "timbl" in reason.lower():
+        report.outcome = "failed"
+        report.longrepr = f"required backend missing in CI: {reason}"
