@@ -1,0 +1,431 @@
+"""DRAMA, the dynamical recurrent associative memory of Billard (1999), reconstructed.
+
+Pure numpy, no I/O, no clock, no randomness. docs/drama.md gives the equations as settled.
+
+Public interface::
+
+    net = Drama(units=("ir:chest_left", "arm:right_up", "key:1", ...), params=DramaParams())
+    net.units / net.index(name) / net.modality(name) / net.clock (index of the next tick)
+    net.tick(inputs, learn=True, recall=True) -> list[int]   # one tick; outputs sorted
+    net.tick_named(names, ...) -> list[str]
+    net.advance_idle(n, recall=True) -> list[(tick, unit)]  # == n x tick([]), jumps when quiet
+    net.retrieve(trigger, max_ticks=None) -> list[(offset, unit)]  # side-effect free query
+    net.set_fixed(src, dst, delay=1, cf=None); net.is_fixed(src, dst)
+    net.erase(modality_a, modality_b, keep_fixed=False); net.allow(a, b); net.erased_pairs
+    net.export_params() -> dict; net.load_params(d, replace=True, strict=True)
+    net.to_state() -> dict; Drama.from_state(d); net.matrices_bytes(); net.matrices_digest()
+    net.connections(min_cf=0.0, limit=None) -> list[Connection]; net.matrices(); net.copy()
+
+Units are addressed by index (int) or name (str) wherever a unit is expected, except in
+``tick``/``retrieve`` whose ``inputs`` are indices (use ``tick_named`` for names).
+
+The state of a tick: each unit has an *input trace* (the tick of its last external input) and
+an *excitation* (the tick it was last activated by the network). Its activation is
+``y = decay ** age`` of the newer of the two while ``y > floor``. Only input traces take part
+in association, and only input-traced units (cues) drive learned connections; any active unit
+drives fixed connections. Why: see docs/drama.md, "Cues and outputs".
+"""
+
+from __future__ import annotations
+
+import copy as _copy
+import hashlib
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from robota_teach.core import drama_io
+from robota_teach.core.drama_params import Connection, DramaParams, modality
+from robota_teach.core.errors import NotFoundError, ValidationError
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+Schedule = dict[int, tuple[int, ...]]  # age of the source -> targets that fire at that age
+
+__all__ = ["Connection", "Drama", "DramaParams", "modality"]
+
+
+class Drama:
+    """A fully connected DRAMA network over named units (one unit per detector bit)."""
+
+    def __init__(self, units: Sequence[str], params: DramaParams | None = None) -> None:
+        self.params = params if params is not None else DramaParams()
+        self.units: tuple[str, ...] = _check_units(units)
+        self._index = {name: k for k, name in enumerate(self.units)}
+        self._modalities = tuple(sorted({modality(u) for u in self.units}))
+        mod_pos = {m: k for k, m in enumerate(self._modalities)}
+        self._mod = np.array([mod_pos[modality(u)] for u in self.units], dtype=np.intp)
+        n = len(self.units)
+        self._tp: FloatArray = np.zeros((n, n))
+        self._cf: FloatArray = np.zeros((n, n))
+        self._fixed = np.zeros((n, n), dtype=bool)
+        self._blocked = np.zeros((len(self._modalities),) * 2, dtype=bool)
+        self._reset_diagonal()
+        self._mem = self.params.memory_ticks
+        self._log_decay = math.log(self.params.decay)
+        self._pow = np.array([self.params.decay**k for k in range(self._mem + 1)])
+        self.clock = 0
+        self._input_tick: dict[int, int] = {}
+        self._excite_tick: dict[int, int] = {}
+        self._sched: dict[int, Schedule] = {}
+        self._fixed_out: dict[int, Schedule] = {}
+
+    # ----------------------------------------------------------------- names and indices
+    def index(self, name: str) -> int:
+        try:
+            return self._index[name]
+        except KeyError:
+            raise NotFoundError(f"unknown DRAMA unit {name!r}") from None
+
+    def modality(self, unit: int | str) -> str:
+        return modality(self.units[self._unit(unit)])
+
+    @property
+    def modalities(self) -> tuple[str, ...]:
+        return self._modalities
+
+    @property
+    def memory_ticks(self) -> int:
+        return self._mem
+
+    def _unit(self, unit: int | str) -> int:
+        if isinstance(unit, str):
+            return self.index(unit)
+        if isinstance(unit, bool) or not isinstance(unit, int | np.integer):
+            raise ValidationError(f"a DRAMA unit is an index or a name, not {unit!r}")
+        if not 0 <= unit < len(self.units):
+            raise NotFoundError(f"DRAMA unit index {unit} out of range 0..{len(self.units) - 1}")
+        return int(unit)
+
+    # ----------------------------------------------------------------------- dynamics
+    def tick(
+        self, inputs: Iterable[int] = (), learn: bool = True, recall: bool = True
+    ) -> list[int]:
+        """Advance one tick; ``inputs`` are the units whose bit turned on (eq. 3's x_i > 0).
+
+        Order within a tick: expire decayed units; inputs set y = 1; excitation (eq. 3-4) is
+        computed from the state before this tick's excitations; then, if ``learn``, every new
+        input is associated with every input-traced unit (eq. 1-2). ``recall=False`` leaves
+        only fixed connections firing (e.g. while a demonstrator is teaching). Returns the
+        units activated this tick by input or excitation, sorted.
+        """
+        now = self.clock
+        new = sorted({self._unit(i) for i in inputs})
+        self._prune(now)
+        for i in new:
+            self._input_tick[i] = now
+        excited = self._excite(now, recall)
+        for i in excited:
+            self._excite_tick[i] = now
+        if learn and new:
+            self._associate(now, new)
+        self.clock = now + 1
+        return sorted(excited.union(new))
+
+    def tick_named(
+        self, names: Iterable[str] = (), learn: bool = True, recall: bool = True
+    ) -> list[str]:
+        """``tick`` with unit names in and out."""
+        out = self.tick([self.index(n) for n in names], learn=learn, recall=recall)
+        return [self.units[k] for k in out]
+
+    def advance_idle(self, ticks: int, recall: bool = True) -> list[tuple[int, int]]:
+        """Run ``ticks`` input-free ticks; exactly ``ticks`` calls of ``tick([])``.
+
+        Ticks where nothing can fire are skipped in one step (cost independent of ``ticks``).
+        Returns the (absolute tick, unit) firings that happened on the way, usually none.
+        """
+        if ticks < 0:
+            raise ValidationError(f"cannot advance by a negative number of ticks ({ticks})")
+        end = self.clock + ticks
+        fired: list[tuple[int, int]] = []
+        while self.clock < end:
+            nxt = self._next_firing(recall)
+            if nxt is None or nxt >= end:
+                self._prune(end - 1)
+                self.clock = end
+                break
+            self.clock = max(self.clock, nxt)
+            fired.extend((nxt, u) for u in self.tick((), learn=False, recall=recall))
+        return fired
+
+    def retrieve(
+        self, trigger: Iterable[int | str], max_ticks: int | None = None
+    ) -> list[tuple[int, int]]:
+        """Present ``trigger`` to a quiet copy of the dynamic state and let the network run.
+
+        Returns the (tick offset, unit) firings by excitation, offset 0 being the trigger tick
+        (the trigger units themselves are not listed at offset 0). Learning is off and the
+        network's own clock and traces are left untouched. ``max_ticks`` defaults to twice the
+        memory span.
+        """
+        horizon = 2 * self._mem if max_ticks is None else max_ticks
+        if horizon < 1:
+            raise ValidationError(f"max_ticks must be at least 1, got {horizon}")
+        trig = sorted({self._unit(u) for u in trigger})
+        saved = (self.clock, self._input_tick, self._excite_tick)
+        self._input_tick, self._excite_tick = {}, {}
+        try:
+            start = self.clock
+            fired = [(0, u) for u in self.tick(trig, learn=False) if u not in trig]
+            fired += [(t - start, u) for t, u in self.advance_idle(horizon - 1)]
+        finally:
+            self.clock, self._input_tick, self._excite_tick = saved
+        return fired
+
+    def activation(self, unit: int | str) -> float:
+        """y of ``unit`` after the last computed tick (0.0 when not active)."""
+        k = self._unit(unit)
+        last = max(self._input_tick.get(k, -1), self._excite_tick.get(k, -1))
+        age = self.clock - 1 - last
+        return float(self._pow[age]) if last >= 0 and age <= self._mem else 0.0
+
+    def active_units(self) -> list[int]:
+        """Units with y > floor after the last computed tick, sorted."""
+        both = set(self._input_tick) | set(self._excite_tick)
+        return sorted(k for k in both if self.activation(k) > 0.0)
+
+    def _prune(self, now: int) -> None:
+        for trace in (self._input_tick, self._excite_tick):
+            for k in [k for k, t in trace.items() if now - t > self._mem]:
+                del trace[k]
+
+    def _excite(self, now: int, recall: bool) -> set[int]:
+        out: set[int] = set()
+        if self._fixed_out:
+            for u in set(self._input_tick) | set(self._excite_tick):
+                wiring = self._fixed_out.get(u)
+                if wiring:
+                    last = max(self._input_tick.get(u, -1), self._excite_tick.get(u, -1))
+                    out.update(wiring.get(now - last, ()))
+        if recall:
+            for c, t in self._input_tick.items():
+                for i in self._schedule(c).get(now - t, ()):
+                    if self._wins(c, i):
+                        out.add(i)
+        return out
+
+    def _wins(self, cue: int, target: int) -> bool:
+        """Eq. 4, second condition: cf beats max(cf from active cues into target) / T."""
+        if len(self._input_tick) == 1:
+            return True
+        cues = np.fromiter(self._input_tick, dtype=np.intp)
+        col = np.where(self._fixed[cues, target], 0.0, self._cf[cues, target])
+        return bool(self._cf[cue, target] > col.max() / self.params.T)
+
+    def _schedule(self, cue: int) -> Schedule:
+        sched = self._sched.get(cue)
+        if sched is None:
+            sched = self._sched[cue] = self._build_schedule(cue)
+        return sched
+
+    def _build_schedule(self, cue: int) -> Schedule:
+        """When (at which age of the cue) each winning learned target of ``cue`` fires.
+
+        Signed delays s = log(tp)/log(decay): s > 0 forward (target followed the cue), s < 0
+        backward (target preceded it). If any winner is backward, the cue recalls its whole
+        episode from the oldest element, one tick after the cue: offset = s - min(s) + 1.
+        Otherwise targets fire when the cue's age equals s (eq. 4 read literally).
+        """
+        row = self._cf[cue]
+        idx = np.flatnonzero((row > 0) & ~self._fixed[cue])
+        if idx.size == 0:
+            return {}
+        cf = row[idx]
+        win = idx[cf > cf.max() / self.params.T]
+        s = np.log(self._tp[cue, win]) / self._log_decay
+        offsets = s - s.min() + 1.0 if s.min() < 0 else s
+        return _group_by_tick(win, offsets, self.params.e, self._mem)
+
+    def _next_firing(self, recall: bool) -> int | None:
+        """The earliest tick >= clock at which some connection could fire, if any."""
+        best: int | None = None
+        sources: list[tuple[int, Schedule]] = []
+        for u in set(self._input_tick) | set(self._excite_tick):
+            if u in self._fixed_out:
+                last = max(self._input_tick.get(u, -1), self._excite_tick.get(u, -1))
+                sources.append((last, self._fixed_out[u]))
+        if recall:
+            sources += [(t, self._schedule(c)) for c, t in self._input_tick.items()]
+        for last, sched in sources:
+            for age in sched:
+                when = last + age
+                if when >= self.clock and (best is None or when < best):
+                    best = when
+        return best
+
+    # ----------------------------------------------------------------------- learning
+    def _associate(self, now: int, new: list[int]) -> None:
+        """Eq. 1-2 for every pair (new input, input-traced unit), in both directions."""
+        fresh = set(new)
+        traced = sorted(self._input_tick)
+        for i in new:
+            partners = [j for j in traced if j != i and (j not in fresh or j > i)]
+            if not partners:
+                continue
+            js = np.array(partners, dtype=np.intp)
+            ages = np.array([now - self._input_tick[j] for j in partners], dtype=np.intp)
+            ratio = self._pow[ages]  # y_j / y_i with y_i = 1: the forward sample j -> i
+            self._learn(js, np.full(js.size, i, dtype=np.intp), ratio)
+            self._learn(np.full(js.size, i, dtype=np.intp), js, 1.0 / ratio)
+            for k in (i, *partners):
+                self._sched.pop(k, None)
+
+    def _learn(self, src: IntArray, dst: IntArray, sample: FloatArray) -> None:
+        ok = ~self._fixed[src, dst] & ~self._blocked[self._mod[src], self._mod[dst]]
+        src, dst, sample = src[ok], dst[ok], sample[ok]
+        if src.size == 0:
+            return
+        p = self.params
+        cf, tp = self._cf[src, dst], self._tp[src, dst]
+        fresh = cf <= 0
+        safe_tp = np.where(fresh, 1.0, tp)
+        gap = np.abs(np.log(sample) - np.log(safe_tp)) / abs(self._log_decay)
+        agree = ~fresh & ((gap <= p.learn_tolerance) | (not p.contradict))
+        weight = cf / p.a
+        mean = (tp * weight + sample) / (weight + 1.0)  # eq. 1
+        new_tp = np.where(fresh, sample, np.where(agree, mean, tp))
+        new_cf = np.where(fresh | agree, cf + p.a, cf - p.a)  # eq. 2 (and its contradiction)
+        gone = new_cf <= p.a * 1e-9
+        new_tp[gone] = 0.0
+        new_cf[gone] = 0.0
+        self._tp[src, dst] = new_tp
+        self._cf[src, dst] = new_cf
+
+    # -------------------------------------------------------- predefined knowledge, bias
+    def set_fixed(
+        self, src: int | str, dst: int | str, delay: int = 1, cf: float | None = None
+    ) -> None:
+        """Wire a predefined connection: ``dst`` fires ``delay`` ticks after ``src`` does.
+
+        Fixed connections are never changed by learning, bypass the winner-take-all and are
+        driven by any active source (input or excitation). tp = decay ** delay.
+        """
+        s, d = self._unit(src), self._unit(dst)
+        if s == d:
+            raise ValidationError("a fixed connection needs two different units")
+        if isinstance(delay, bool) or not isinstance(delay, int) or not 0 <= delay <= self._mem:
+            raise ValidationError(f"fixed delay must be an int in 0..{self._mem}, got {delay!r}")
+        value = self.params.fixed_cf if cf is None else float(cf)
+        if not (value > 0 and math.isfinite(value)):
+            raise ValidationError(f"fixed cf must be positive, got {cf!r}")
+        self._tp[s, d] = self.params.decay**delay
+        self._cf[s, d] = value
+        self._fixed[s, d] = True
+        self._derived_changed()
+
+    def is_fixed(self, src: int | str, dst: int | str) -> bool:
+        s, d = self._unit(src), self._unit(dst)
+        return s != d and bool(self._fixed[s, d])
+
+    def erase(self, modality_a: str, modality_b: str, keep_fixed: bool = False) -> int:
+        """Remove all connections between two modalities (both directions) and block their
+        relearning; fixed ones too unless ``keep_fixed``. Returns how many were removed."""
+        ma, mb = self._modality_pos(modality_a), self._modality_pos(modality_b)
+        pair = np.outer(self._mod == ma, self._mod == mb)
+        pair |= pair.T
+        np.fill_diagonal(pair, False)
+        if keep_fixed:
+            pair &= ~self._fixed
+        removed = int(np.count_nonzero(pair & ((self._cf > 0) | self._fixed)))
+        self._tp[pair] = 0.0
+        self._cf[pair] = 0.0
+        self._fixed[pair] = False
+        self._blocked[ma, mb] = self._blocked[mb, ma] = True
+        self._derived_changed()
+        return removed
+
+    def allow(self, modality_a: str, modality_b: str) -> None:
+        """Lift an ``erase`` block: the two modalities may associate again."""
+        ma, mb = self._modality_pos(modality_a), self._modality_pos(modality_b)
+        self._blocked[ma, mb] = self._blocked[mb, ma] = False
+
+    @property
+    def erased_pairs(self) -> tuple[tuple[str, str], ...]:
+        rows, cols = np.nonzero(np.triu(self._blocked))
+        mods = self._modalities
+        return tuple((mods[r], mods[c]) for r, c in zip(rows, cols, strict=True))
+
+    def _modality_pos(self, name: str) -> int:
+        if name not in self._modalities:
+            raise NotFoundError(f"unknown modality {name!r} (known: {', '.join(self._modalities)})")
+        return self._modalities.index(name)
+
+    def _reset_diagonal(self) -> None:
+        np.fill_diagonal(self._tp, self.params.decay)
+        np.fill_diagonal(self._cf, 0.0)
+        np.fill_diagonal(self._fixed, True)
+
+    def _derived_changed(self) -> None:
+        self._sched.clear()
+        self._fixed_out = drama_io.fixed_wiring(self._tp, self._fixed, self._log_decay)
+
+    # ------------------------------------------------------- export, state, inspection
+    def export_params(self) -> dict[str, Any]:
+        """The network's knowledge (all connections by unit name, and erased modality pairs),
+        JSON-able with tuples, for download into another session or robot."""
+        return drama_io.export_knowledge(self)
+
+    def load_params(self, data: dict[str, Any], replace: bool = True, strict: bool = True) -> None:
+        """Load knowledge from ``export_params``. ``replace`` clears this network's connections
+        first (a transfer); otherwise the loaded connections are merged in (a download).
+        ``strict`` rejects unknown unit or modality names; otherwise they are skipped."""
+        drama_io.load_knowledge(self, data, replace=replace, strict=strict)
+        self._derived_changed()
+
+    def to_state(self) -> dict[str, Any]:
+        """Everything needed to continue exactly: params, knowledge, clock and traces."""
+        return drama_io.state_of(self)
+
+    @classmethod
+    def from_state(cls, data: dict[str, Any]) -> Drama:
+        return drama_io.network_from_state(cls, data)
+
+    def matrices(self) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]:
+        """Copies of (tp, cf, fixed); row = source j, column = target i."""
+        return self._tp.copy(), self._cf.copy(), self._fixed.copy()
+
+    def matrices_bytes(self) -> bytes:
+        """tp, cf (little-endian float64) and fixed (uint8), row-major: a deterministic dump."""
+        return b"".join(
+            (self._tp.astype("<f8").tobytes(), self._cf.astype("<f8").tobytes(),
+             self._fixed.astype(np.uint8).tobytes())
+        )
+
+    def matrices_digest(self) -> str:
+        return hashlib.sha256(self.matrices_bytes()).hexdigest()
+
+    def connections(self, min_cf: float = 0.0, limit: int | None = None) -> list[Connection]:
+        """Off-diagonal connections (learned with cf > min_cf, and all fixed), strongest first."""
+        return drama_io.list_connections(self, min_cf, limit)
+
+    def copy(self) -> Drama:
+        return _copy.deepcopy(self)
+
+
+def _check_units(units: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(units)
+    if not names:
+        raise ValidationError("a DRAMA network needs at least one unit")
+    for name in names:
+        if not isinstance(name, str) or not name or name != name.strip():
+            raise ValidationError(f"invalid DRAMA unit name {name!r}")
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise ValidationError(f"duplicate DRAMA unit name {name!r}")
+        seen.add(name)
+    return names
+
+
+def _group_by_tick(targets: IntArray, offsets: FloatArray, e: float, memory: int) -> Schedule:
+    """Eq. 4, first condition, in ticks: target fires at the integer k with -e <= k - o < e."""
+    ticks = np.ceil(offsets - e)
+    hit = (ticks < offsets + e) & (ticks >= 0) & (ticks <= memory)
+    grouped: dict[int, list[int]] = {}
+    for target, k in zip(targets[hit].tolist(), ticks[hit].tolist(), strict=True):
+        grouped.setdefault(int(k), []).append(int(target))
+    return {k: tuple(v) for k, v in sorted(grouped.items())}

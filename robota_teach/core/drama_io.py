@@ -1,0 +1,162 @@
+"""Knowledge export/load, state round trip and inspection helpers of ``drama.Drama``.
+
+Knowledge format (JSON-able, tuples for sequences, so it fits an event payload)::
+
+    {"format": "drama-knowledge", "version": 1, "decay": 0.98,
+     "units": ("key:1", ...),
+     "connections": ((src, dst, tp, cf, fixed), ...),   # off-diagonal, row-major order
+     "erased": ((modality_a, modality_b), ...)}
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+
+from robota_teach.core.drama_params import Connection, DramaParams
+from robota_teach.core.errors import ValidationError
+
+if TYPE_CHECKING:
+    from robota_teach.core.drama import Drama
+
+FORMAT = "drama-knowledge"
+STATE_FORMAT = "drama-state"
+
+
+def fixed_wiring(
+    tp: npt.NDArray[np.float64], fixed: npt.NDArray[np.bool_], log_decay: float
+) -> dict[int, dict[int, tuple[int, ...]]]:
+    """Sparse view of the fixed connections: source -> {delay in ticks: targets}."""
+    off = fixed.copy()
+    np.fill_diagonal(off, False)
+    wiring: dict[int, dict[int, list[int]]] = {}
+    for s, d in zip(*np.nonzero(off), strict=True):
+        delay = int(round(math.log(float(tp[s, d])) / log_decay))
+        wiring.setdefault(int(s), {}).setdefault(delay, []).append(int(d))
+    return {s: {k: tuple(v) for k, v in sorted(w.items())} for s, w in wiring.items()}
+
+
+def _stored(net: Drama) -> npt.NDArray[np.bool_]:
+    mask = (net._cf > 0) | net._fixed
+    np.fill_diagonal(mask, False)
+    return mask
+
+
+def export_knowledge(net: Drama) -> dict[str, Any]:
+    rows, cols = np.nonzero(_stored(net))
+    names = net.units
+    conns = tuple(
+        (names[s], names[d], float(net._tp[s, d]), float(net._cf[s, d]), bool(net._fixed[s, d]))
+        for s, d in zip(rows.tolist(), cols.tolist(), strict=True)
+    )
+    return {
+        "format": FORMAT,
+        "version": 1,
+        "decay": net.params.decay,
+        "units": names,
+        "connections": conns,
+        "erased": net.erased_pairs,
+    }
+
+
+def load_knowledge(net: Drama, data: dict[str, Any], replace: bool, strict: bool) -> None:
+    """Validate everything first, then write: a rejected load leaves ``net`` unchanged."""
+    if not isinstance(data, dict) or data.get("format") != FORMAT or data.get("version") != 1:
+        raise ValidationError("not DRAMA knowledge (format 'drama-knowledge', version 1)")
+    if data.get("decay") != net.params.decay:
+        raise ValidationError(
+            f"DRAMA knowledge has decay {data.get('decay')!r}, this network {net.params.decay!r}:"
+            " time parameters would mean other delays"
+        )
+    conns = [c for c in (_check_connection(net, c, strict) for c in data.get("connections", ()))
+             if c is not None]
+    erased = [p for p in (_check_pair(net, p, strict) for p in data.get("erased", ()))
+              if p is not None]
+    if replace:
+        net._tp[:] = 0.0
+        net._cf[:] = 0.0
+        net._fixed[:] = False
+        net._blocked[:] = False
+        net._reset_diagonal()
+    for s, d, tp, cf, fixed in conns:
+        net._tp[s, d], net._cf[s, d], net._fixed[s, d] = tp, cf, fixed
+    for a, b in erased:
+        net._blocked[a, b] = net._blocked[b, a] = True
+
+
+def _check_connection(
+    net: Drama, item: Any, strict: bool
+) -> tuple[int, int, float, float, bool] | None:
+    try:
+        src, dst, tp, cf, fixed = item
+        tp, cf = float(tp), float(cf)
+    except (TypeError, ValueError):
+        raise ValidationError(
+            f"bad DRAMA connection {item!r}: need (src, dst, tp, cf, fixed)"
+        ) from None
+    if src not in net._index or dst not in net._index:
+        if strict:
+            missing = src if src not in net._index else dst
+            raise ValidationError(f"DRAMA knowledge names unit {missing!r}, not in this network")
+        return None
+    s, d = net._index[src], net._index[dst]
+    if s == d or not (tp > 0 and math.isfinite(tp)) or not (cf >= 0 and math.isfinite(cf)):
+        raise ValidationError(f"bad DRAMA connection {src} -> {dst}: tp={tp!r} cf={cf!r}")
+    if not isinstance(fixed, bool):
+        raise ValidationError(f"bad DRAMA connection {src} -> {dst}: fixed must be a bool")
+    return s, d, tp, cf, fixed
+
+
+def _check_pair(net: Drama, item: Any, strict: bool) -> tuple[int, int] | None:
+    try:
+        a, b = item
+    except (TypeError, ValueError):
+        raise ValidationError(f"bad erased modality pair {item!r}") from None
+    if a not in net.modalities or b not in net.modalities:
+        if strict:
+            raise ValidationError(f"DRAMA knowledge erases unknown modality pair ({a}, {b})")
+        return None
+    return net.modalities.index(a), net.modalities.index(b)
+
+
+def state_of(net: Drama) -> dict[str, Any]:
+    names = net.units
+    return {
+        "format": STATE_FORMAT,
+        "version": 1,
+        "params": net.params.to_dict(),
+        "clock": net.clock,
+        "input_tick": tuple((names[k], t) for k, t in sorted(net._input_tick.items())),
+        "excite_tick": tuple((names[k], t) for k, t in sorted(net._excite_tick.items())),
+        "knowledge": export_knowledge(net),
+    }
+
+
+def network_from_state(cls: type[Drama], data: dict[str, Any]) -> Drama:
+    if not isinstance(data, dict) or data.get("format") != STATE_FORMAT:
+        raise ValidationError("not a DRAMA state (format 'drama-state')")
+    knowledge = data["knowledge"]
+    net = cls(tuple(knowledge["units"]), DramaParams.from_dict(dict(data["params"])))
+    net.load_params(knowledge, replace=True, strict=True)
+    net.clock = int(data["clock"])
+    net._input_tick = {net.index(n): int(t) for n, t in data["input_tick"]}
+    net._excite_tick = {net.index(n): int(t) for n, t in data["excite_tick"]}
+    return net
+
+
+def list_connections(net: Drama, min_cf: float, limit: int | None) -> list[Connection]:
+    mask = _stored(net) & ((net._cf > min_cf) | net._fixed)
+    rows, cols = np.nonzero(mask)
+    log_decay = math.log(net.params.decay)
+    found = [
+        Connection(
+            net.units[s], net.units[d], float(net._tp[s, d]), float(net._cf[s, d]),
+            math.log(float(net._tp[s, d])) / log_decay, bool(net._fixed[s, d]),
+        )
+        for s, d in zip(rows.tolist(), cols.tolist(), strict=True)
+    ]
+    found.sort(key=lambda c: (-c.cf, net._index[c.src], net._index[c.dst]))
+    return found if limit is None else found[:limit]
