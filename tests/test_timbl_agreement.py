@@ -70,13 +70,15 @@ def generated_table(seed: int, n: int = 150) -> tuple[np.ndarray, list[str], np.
     dupes = rng.choice(n, 20, replace=False)
     rows = np.vstack([rows, rows[dupes]])
     labels += [CLASSES[(CLASSES.index(labels[i]) + 1 + seed % 3) % 4] for i in dupes]
-    inside = np.column_stack([
-        rng.integers(0, 5, 20).astype(float),
-        rng.uniform(-1.0, 1.0, 20).round(1),
-        np.full(20, 7.0),
-        rng.integers(0, 3, 20) * 0.5,
-        rng.normal(0.0, 100.0, 20).round(0),
-    ])
+    inside = np.column_stack(
+        [
+            rng.integers(0, 5, 20).astype(float),
+            rng.uniform(-1.0, 1.0, 20).round(1),
+            np.full(20, 7.0),
+            rng.integers(0, 3, 20) * 0.5,
+            rng.normal(0.0, 100.0, 20).round(0),
+        ]
+    )
     outside = inside * np.array([2.0, 3.0, 1.0, 4.0, 5.0]) + np.array([-3.0, 0.5, 1.5, 1.0, 0.0])
     copies = rows[rng.choice(len(rows), 20, replace=False)]
     return rows, labels, np.vstack([copies, inside, outside])

@@ -19,9 +19,7 @@ _FORBIDDEN_IN_LABEL = (",", "|", "\n", "\r")
 _FORBIDDEN_IN_NAME = (",", "|", ":", "\n", "\r")
 
 
-def parse_c45(
-    text: str, names_text: str | None = None
-) -> tuple[list[str], np.ndarray, list[str]]:
+def parse_c45(text: str, names_text: str | None = None) -> tuple[list[str], np.ndarray, list[str]]:
     """Parse C4.5 data into (feature names, X as an (n, f) float array, labels)."""
     rows: list[list[float]] = []
     labels: list[str] = []
@@ -122,9 +120,7 @@ def _number(field: str, line: int, column: int) -> float:
             raise ValueError(field)
         value = float(field)
     except ValueError:
-        raise ValidationError(
-            f"line {line}: feature {column}: {field!r} is not a number"
-        ) from None
+        raise ValidationError(f"line {line}: feature {column}: {field!r} is not a number") from None
     if not math.isfinite(value):
         raise ValidationError(f"line {line}: feature {column}: {field!r} is not a finite number")
     return value

@@ -89,9 +89,7 @@ class Snapshot:
         n = len(distances)
         take = min(n, _FIRST_CANDIDATES)
         while True:
-            candidates = (
-                np.arange(n) if take >= n else np.argpartition(distances, take - 1)[:take]
-            )
+            candidates = np.arange(n) if take >= n else np.argpartition(distances, take - 1)[:take]
             found = group_levels(candidates, distances[candidates], n_levels)
             if take >= n:
                 return found
