@@ -29,7 +29,11 @@ class DomainEvent:
     schema_version: ClassVar[int] = 1
 
     def to_payload(self) -> JSONDict:
-        return {f.name: _to_json(getattr(self, f.name)) for f in dataclasses.fields(self)}
+        payload = dict(self.__dict__)
+        for key, value in payload.items():
+            if value.__class__ not in _SCALARS:
+                payload[key] = _to_json(value)
+        return payload
 
 
 class NewEvent(NamedTuple):
@@ -52,6 +56,8 @@ class StoredEvent(NamedTuple):
     event: DomainEvent
 
 
+_SCALARS = frozenset({str, int, float, bool, type(None)})
+_DECODER = json.JSONDecoder()
 _REGISTRY: dict[str, type[DomainEvent]] = {}
 _UPCASTERS: dict[tuple[str, int], Upcaster] = {}
 
@@ -120,20 +126,33 @@ def upcast(name: str, version: int, payload: JSONDict) -> tuple[int, JSONDict]:
 def decode(name: str, version: int, payload_json: str) -> DomainEvent:
     """Decode a stored payload of type ``name`` at schema ``version`` into its current event."""
     try:
-        payload = json.loads(payload_json)
+        payload, end = _DECODER.raw_decode(payload_json)  # canonical JSON has no padding
     except (TypeError, ValueError) as exc:
         raise InvalidEventError(f"payload of {name!r} is not valid JSON: {exc}") from None
-    if not isinstance(payload, dict):
-        raise InvalidEventError(f"payload of {name!r} is not a JSON object")
+    if end != len(payload_json) or payload.__class__ is not dict:
+        raise InvalidEventError(f"payload of {name!r} is not a canonical JSON object")
+    cls = _REGISTRY.get(name)
+    if cls is not None and version == cls.schema_version:  # fast path: flat current events
+        for value in payload.values():
+            if value.__class__ is list or value.__class__ is dict:
+                break
+        else:
+            try:
+                return cls(**payload)
+            except TypeError:
+                pass  # reported with its reason below
     return from_payload(name, version, payload)
 
 
 def from_payload(name: str, version: int, payload: JSONDict) -> DomainEvent:
-    cls = _lookup(name)
+    cls = _REGISTRY.get(name) or _lookup(name)
     if version != cls.schema_version:
         version, payload = upcast(name, version, payload)
+    for key, value in payload.items():
+        if value.__class__ is list or value.__class__ is dict:
+            payload[key] = _from_json(value)
     try:
-        return cls(**{k: _from_json(v) for k, v in payload.items()})
+        return cls(**payload)
     except TypeError as exc:
         raise InvalidEventError(f"payload does not fit event {name!r}: {exc}") from None
 

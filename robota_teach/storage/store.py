@@ -90,24 +90,32 @@ class EventStore:
         self, stream: str, events: Sequence[EventLike], expected_version: int | None
     ) -> list[StoredEvent]:
         """Append ``events`` to ``stream`` atomically; ``None`` skips the version check."""
+        decoded = _events_of(events)
         raws = self._encode(events)
         with self.transaction() as conn:
-            return self.append_in(conn, stream, raws, expected_version)
+            return self.append_in(conn, stream, raws, expected_version, decoded)
 
     def transaction(self) -> Any:
         """A write transaction holding the append lock; projections commit their state in it."""
         return write_transaction(self.engine)
 
     def append_in(
-        self, conn: Connection, stream: str, raws: Sequence[RawEvent], expected_version: int | None
+        self,
+        conn: Connection,
+        stream: str,
+        raws: Sequence[RawEvent],
+        expected_version: int | None,
+        events: Sequence[DomainEvent] | None = None,
     ) -> list[StoredEvent]:
-        """Append already-encoded events inside the caller's write transaction."""
+        """Append already-encoded events inside the caller's write transaction.
+
+        ``events`` are the decoded events of ``raws`` when the caller has them (saves decoding).
+        """
         if not raws:
             return []
-        current = _stream_version(conn, stream)
+        current, head = _stream_and_head(conn, stream)
         if expected_version is not None and current != expected_version:
             raise ConcurrencyConflictError(stream, expected_version, current)
-        head = _head_position(conn)
         rows = [
             (head + n + 1, stream, current + n + 1, raw.event_type, raw.schema_version,
              raw.payload, raw.tick, raw.recorded_at)
@@ -117,7 +125,9 @@ class EventStore:
             conn.exec_driver_sql(_insert_sql(conn), rows)
         except IntegrityError:
             raise ConcurrencyConflictError(stream, current, _stream_version(conn, stream)) from None
-        return [_stored(row) for row in rows]
+        if events is None:
+            events = [decode(r.event_type, r.schema_version, r.payload) for r in raws]
+        return [StoredEvent(*row[:5], row[6], row[7], ev) for row, ev in zip(rows, events)]
 
     def encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
         return self._encode(events)
@@ -126,9 +136,8 @@ class EventStore:
         now = self.clock()
         raws = []
         for item in events:
-            new = item if isinstance(item, NewEvent) else NewEvent(item, 0)
-            ev = new.event
-            raws.append(RawEvent(0, ev.event_type, ev.schema_version, encode(ev), new.tick, now))
+            ev, tick = (item.event, item.tick) if isinstance(item, NewEvent) else (item, 0)
+            raws.append(RawEvent(0, ev.event_type, ev.schema_version, encode(ev), tick, now))
         return raws
 
     def create_session(
@@ -152,7 +161,7 @@ class EventStore:
         info = SessionInfo(name, robot, seed, kind, parent, raws[0].recorded_at, settings)
         with self.transaction() as conn:
             self.insert_session(conn, info)
-            self.append_in(conn, name, raws, expected_version=0)
+            self.append_in(conn, name, raws, 0, [started, *_events_of(first_events)])
         return info
 
     def insert_session(self, conn: Connection, info: SessionInfo) -> None:
@@ -250,8 +259,11 @@ class EventStore:
         """Events in position order, decoded and upcast, optionally filtered."""
         query = _event_query(after, limit, stream, event_type, after_version, until)
         with self.engine.connect() as conn:
-            for row in conn.execute(query):
-                yield _stored(tuple(row))
+            result = conn.execute(query)
+            while rows := result.fetchmany(2000):
+                for position, strm, version, etype, schema_v, payload, tick, at in rows:
+                    event = decode(etype, schema_v, payload)
+                    yield StoredEvent(position, strm, version, etype, schema_v, tick, at, event)
 
     def read_raw(self, stream: str) -> list[RawEvent]:
         cols = schema.events.c
@@ -277,13 +289,32 @@ def _stream_version(conn: Connection, stream: str) -> int:
     return int(conn.execute(query).scalar() or 0)
 
 
+def _events_of(items: Iterable[EventLike]) -> list[DomainEvent]:
+    return [e.event if isinstance(e, NewEvent) else e for e in items]
+
+
+def _stream_and_head(conn: Connection, stream: str) -> tuple[int, int]:
+    """The stream's current version and the log's last position, in one round trip."""
+    table = schema.events.name
+    row = conn.exec_driver_sql(
+        f"SELECT (SELECT max(version) FROM {table} WHERE stream = {_mark(conn)}), "
+        f"(SELECT max(position) FROM {table})",
+        (stream,),
+    ).one()
+    return int(row[0] or 0), int(row[1] or 0)
+
+
+def _mark(conn: Connection) -> str:
+    return "?" if conn.dialect.paramstyle == "qmark" else "%s"
+
+
 def _head_position(conn: Connection) -> int:
     query = select(func.coalesce(func.max(schema.events.c.position), 0))
     return int(conn.execute(query).scalar() or 0)
 
 
 def _insert_sql(conn: Connection) -> str:
-    mark = "?" if conn.dialect.paramstyle == "qmark" else "%s"
+    mark = _mark(conn)
     columns = "position, stream, version, event_type, schema_version, payload, tick, recorded_at"
     return f"INSERT INTO {schema.events.name} ({columns}) VALUES ({', '.join([mark] * 8)})"
 
@@ -313,14 +344,6 @@ def _event_query(
     if limit is not None:
         query = query.limit(limit)
     return query
-
-
-def _stored(row: tuple[Any, ...]) -> StoredEvent:
-    position, stream, version, event_type, schema_version, payload, tick, recorded_at = row
-    return StoredEvent(
-        position, stream, version, event_type, schema_version, tick, recorded_at,
-        decode(event_type, schema_version, payload),
-    )
 
 
 def _session(row: Any) -> SessionInfo:
