@@ -127,7 +127,8 @@ class EventStore:
             raise ConcurrencyConflictError(stream, current, _stream_version(conn, stream)) from None
         if events is None:
             events = [decode(r.event_type, r.schema_version, r.payload) for r in raws]
-        return [StoredEvent(*row[:5], row[6], row[7], ev) for row, ev in zip(rows, events)]
+        pairs = zip(rows, events, strict=True)
+        return [StoredEvent(*row[:5], row[6], row[7], ev) for row, ev in pairs]
 
     def encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
         return self._encode(events)
