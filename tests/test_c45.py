@@ -77,3 +77,10 @@ def test_format_rejects_text_that_would_break_the_file() -> None:
         format_names(["x:y"], ["a"])
     with pytest.raises(ValidationError, match="finite"):
         format_c45([[float("inf")]], ["a"])
+
+
+def test_unknown_class_is_allowed_for_files_to_classify() -> None:
+    _, X, labels = parse_c45("1,2,?\n3,4,a\n", allow_unknown_class=True)
+    assert labels == ["?", "a"]
+    _, _, labels = parse_c45("1,?\n", "a.\nx: continuous.\n", allow_unknown_class=True)
+    assert labels == ["?"]

@@ -181,9 +181,11 @@ def test_tables_with_different_order_are_not_equal() -> None:
     assert table_of([[1], [2]], ["a", "b"]) != table_of([[2], [1]], ["b", "a"])
 
 
-def test_tree_search_gives_the_same_answers_as_brute_force(monkeypatch) -> None:
+def test_tree_search_gives_the_same_answers_as_brute_force(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     rng = np.random.default_rng(5)
-    n = 6000
+    n = 3000
     rows = np.column_stack([rng.integers(0, 6, n), rng.uniform(0, 1, (n, 2)).round(2)])
     labels = [
         ["a", "b", "c"][int(v)] for v in np.clip(rows[:, 0] / 2 + rng.normal(0, 0.4, n), 0, 2)
@@ -193,6 +195,7 @@ def test_tree_search_gives_the_same_answers_as_brute_force(monkeypatch) -> None:
     table.add_many(rows, labels)
     via_tree = {k: table.predict(queries, k=k) for k in (1, 2, 5)}
     monkeypatch.setattr(memory_search, "BRUTE_FORCE_ROWS", 10**9)
+    monkeypatch.setattr(memory_search, "BRUTE_FORCE_SINGLE", 10**9)
     for k, expected in via_tree.items():
         assert table.predict(queries, k=k) == expected
 

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robota_teach.core import memory_search
 from robota_teach.core.c45 import format_c45
 from robota_teach.core.memory import MemoryTable
 
@@ -84,8 +85,14 @@ def generated_table(seed: int, n: int = 150) -> tuple[np.ndarray, list[str], np.
     return rows, labels, np.vstack([copies, inside, outside])
 
 
+@pytest.mark.parametrize("search", ["brute force", "kd-tree"])
 @pytest.mark.parametrize("seed", range(6))
-def test_predictions_and_weights_agree_with_timbl(seed: int, tmp_path: Path) -> None:
+def test_predictions_and_weights_agree_with_timbl(
+    seed: int, search: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    if search == "kd-tree":
+        monkeypatch.setattr(memory_search, "BRUTE_FORCE_ROWS", 0)
+        monkeypatch.setattr(memory_search, "BRUTE_FORCE_SINGLE", 0)
     rows, labels, queries = generated_table(seed)
     table = MemoryTable(["grid", "cont", "constant", "half", "wide"])
     table.add_many(rows, labels)
@@ -111,7 +118,7 @@ def test_incrementally_built_table_agrees_with_timbl(seed: int, tmp_path: Path) 
 def test_large_table_through_the_tree_index_agrees(tmp_path: Path) -> None:
     """Above the brute-force size the KD-tree proposes candidates; results must not change."""
     rng = np.random.default_rng(7)
-    n = 6000
+    n = 3000
     rows = np.column_stack([rng.integers(0, 8, n), rng.uniform(0, 1, (n, 3)).round(2)])
     labels = [CLASSES[int(v)] for v in np.clip(rows[:, 0] / 2 + rng.normal(0, 0.5, n), 0, 3.9)]
     queries = np.column_stack([rng.integers(0, 8, 200), rng.uniform(-0.2, 1.2, (200, 3))])

@@ -19,10 +19,17 @@ _FORBIDDEN_IN_LABEL = (",", "|", "\n", "\r")
 _FORBIDDEN_IN_NAME = (",", "|", ":", "\n", "\r")
 
 
-def parse_c45(text: str, names_text: str | None = None) -> tuple[list[str], np.ndarray, list[str]]:
-    """Parse C4.5 data into (feature names, X as an (n, f) float array, labels)."""
+def parse_c45(
+    text: str, names_text: str | None = None, *, allow_unknown_class: bool = False
+) -> tuple[list[str], np.ndarray, list[str]]:
+    """Parse C4.5 data into (feature names, X as an (n, f) float array, labels).
+
+    With ``allow_unknown_class`` (test files to classify) a class of ``?`` is accepted and
+    returned as ``"?"``.
+    """
     rows: list[list[float]] = []
     labels: list[str] = []
+    line_numbers: list[int] = []
     width: int | None = None
     for number, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
@@ -39,7 +46,8 @@ def parse_c45(text: str, names_text: str | None = None) -> tuple[list[str], np.n
                 f"line {number}: {len(fields)} fields, but earlier lines have {width}"
             )
         rows.append([_number(field, number, column) for column, field in enumerate(fields[:-1], 1)])
-        labels.append(_label(fields[-1], number))
+        labels.append(_label(fields[-1], number, allow_unknown_class))
+        line_numbers.append(number)
     if width is None:
         raise ValidationError("the C4.5 data holds no rows")
     n_features = width - 1
@@ -51,7 +59,12 @@ def parse_c45(text: str, names_text: str | None = None) -> tuple[list[str], np.n
             raise ValidationError(
                 f"the names file declares {len(names)} features, the data has {n_features}"
             )
-        _check_declared_classes(labels, classes, text)
+        declared = set(classes) | ({"?"} if allow_unknown_class else set())
+        for label, number in zip(labels, line_numbers, strict=True):
+            if label not in declared:
+                raise ValidationError(
+                    f"line {number}: class {label!r} is not declared in the names file"
+                )
     return names, np.asarray(rows, dtype=float), labels
 
 
@@ -126,30 +139,10 @@ def _number(field: str, line: int, column: int) -> float:
     return value
 
 
-def _label(field: str, line: int) -> str:
-    if not field or field == "?":
+def _label(field: str, line: int, allow_unknown: bool) -> str:
+    if not field or (field == "?" and not allow_unknown):
         raise ValidationError(f"line {line}: missing class label")
     return field
-
-
-def _check_declared_classes(labels: list[str], classes: list[str], text: str) -> None:
-    declared = set(classes)
-    for index, label in enumerate(labels):
-        if label not in declared:
-            number = _line_of_row(text, index)
-            raise ValidationError(
-                f"line {number}: class {label!r} is not declared in the names file"
-            )
-
-
-def _line_of_row(text: str, row_index: int) -> int:
-    seen = -1
-    for number, line in enumerate(text.splitlines(), start=1):
-        if line.strip():
-            seen += 1
-            if seen == row_index:
-                return number
-    return 0
 
 
 def _check_text(value: str, forbidden: tuple[str, ...], what: str) -> None:

@@ -12,16 +12,20 @@ back to brute force.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from sklearn.neighbors import NearestNeighbors
 
 from robota_teach.core.memory_stats import EPSILON
 
-BRUTE_FORCE_ROWS = 4096  # at or below this many rows a query batch is answered by brute force
-BRUTE_FORCE_SINGLE = 32768  # ... and a batch of at most SMALL_BATCH queries up to this many
+if TYPE_CHECKING:
+    from sklearn.neighbors import NearestNeighbors
+
+BRUTE_FORCE_ROWS = 256  # at or below this many rows a query batch is answered by brute force
+BRUTE_FORCE_SINGLE = 16384  # ... and a batch of at most SMALL_BATCH queries up to this many
 SMALL_BATCH = 4
 _FIRST_CANDIDATES = 32
+_BRUTE_CHUNK_CELLS = 1 << 20  # rows x queries per brute-force block
 _RELATIVE_MARGIN = 1e-9
 
 
@@ -50,7 +54,7 @@ class Snapshot:
 
     def exact_distances(self, query: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """TiMBL distances from one query (F,) to rows (..., F), summed in tree order."""
-        total = np.zeros(rows.shape[:-1], dtype=float)
+        total = np.zeros(np.broadcast_shapes(query.shape[:-1], rows.shape[:-1]), dtype=float)
         for j in self.permutation:
             if self.overlap[j]:
                 total += (rows[..., j] != query[..., j]) * self.weights[j]
@@ -70,6 +74,8 @@ class Snapshot:
 
     def tree(self) -> NearestNeighbors:
         if self._tree is None:
+            from sklearn.neighbors import NearestNeighbors  # slow import: only when needed
+
             safe_ranges = np.where(self.overlap, 1.0, self.ranges)
             scale = np.where(self.overlap, 0.0, np.maximum(self.weights, 0.0) / safe_ranges)
             self._scale = scale
@@ -81,22 +87,17 @@ class Snapshot:
         """The first ``n_levels`` distance levels of each query (fewer if the table has fewer)."""
         n = len(self.rows)
         if n <= BRUTE_FORCE_ROWS or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE):
-            return [self._brute_levels(q, n_levels) for q in queries]
+            return self._brute_levels(queries, n_levels)
         return self._tree_levels(queries, n_levels)
 
-    def _brute_levels(self, query: np.ndarray, n_levels: int) -> list[Level]:
-        distances = self.exact_distances(query, self.rows)
-        n = len(distances)
-        take = min(n, _FIRST_CANDIDATES)
-        while True:
-            candidates = np.arange(n) if take >= n else np.argpartition(distances, take - 1)[:take]
-            found = group_levels(candidates, distances[candidates], n_levels)
-            if take >= n:
-                return found
-            boundary = float(distances[candidates].max())
-            if len(found) == n_levels and boundary - found[-1].distance >= EPSILON:
-                return found
-            take *= 4
+    def _brute_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
+        chunk = max(1, _BRUTE_CHUNK_CELLS // max(1, len(self.rows)))
+        found: list[list[Level]] = []
+        for start in range(0, len(queries), chunk):
+            block = queries[start : start + chunk]
+            distances = self.exact_distances(block[:, None, :], self.rows[None, :, :])
+            found.extend(levels_of(row, n_levels) for row in distances)
+        return found
 
     def _tree_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
         tree = self.tree()
@@ -120,9 +121,24 @@ class Snapshot:
                     still.append(q)
             pending = np.asarray(still, dtype=np.int64)
             take *= 4
-        for q in pending:
-            results[q] = self._brute_levels(queries[q], n_levels)
+        for q, levels in zip(pending, self._brute_levels(queries[pending], n_levels), strict=True):
+            results[q] = levels
         return [found for found in results if found is not None]
+
+
+def levels_of(distances: np.ndarray, n_levels: int) -> list[Level]:
+    """The first levels among all rows, given every row's distance to the query."""
+    n = len(distances)
+    take = min(n, _FIRST_CANDIDATES)
+    while True:
+        candidates = np.arange(n) if take >= n else np.argpartition(distances, take - 1)[:take]
+        found = group_levels(candidates, distances[candidates], n_levels)
+        if take >= n:
+            return found
+        boundary = float(distances[candidates].max())
+        if len(found) == n_levels and boundary - found[-1].distance >= EPSILON:
+            return found
+        take *= 4
 
 
 def group_levels(candidates: np.ndarray, distances: np.ndarray, n_levels: int) -> list[Level]:
