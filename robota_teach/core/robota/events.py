@@ -1,0 +1,148 @@
+"""Robota's domain events.
+
+Two kinds: the demonstrator's acts (what the user or a lesson's scripted demonstrator did:
+``KeyPressed``, ``SwitchTouched``, ``DollTilted``, ``DemonstratorMoved``, ``SoundRecorded``,
+``TicksWaited``) and what the doll's event detectors saw (``SensorChanged``,
+``ActuatorChanged``, ``SoundPlayed``). The DRAMA weights are a fold of the detector events plus
+the network edits (``ConnectionsErased``, ``KnowledgeLoaded``); see :mod:`.fold`.
+Every event also carries its logical tick in the store's envelope; detector events repeat it
+in a ``tick`` field so a payload is meaningful on its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from robota_teach.core.events import DomainEvent, event_type
+
+
+@event_type("KeyPressed", version=1)
+@dataclass(frozen=True)
+class KeyPressed(DomainEvent):
+    key: int
+
+
+@event_type("SwitchTouched", version=1)
+@dataclass(frozen=True)
+class SwitchTouched(DomainEvent):
+    switch: str
+
+
+@event_type("DollTilted", version=1)
+@dataclass(frozen=True)
+class DollTilted(DomainEvent):
+    """The demonstrator turned the doll; ``posture`` is the new one."""
+
+    posture: str
+
+
+@event_type("DemonstratorMoved", version=1)
+@dataclass(frozen=True)
+class DemonstratorMoved(DomainEvent):
+    """``move`` is one of hand-left, hand-right, look-left, look-right (the demonstrator's)."""
+
+    move: str
+
+
+@event_type("SoundRecorded", version=1)
+@dataclass(frozen=True)
+class SoundRecorded(DomainEvent):
+    """The demonstrator recorded the 2-second sound slot of ``key`` (its text stands for it)."""
+
+    key: int
+    text: str
+
+
+@event_type("TicksWaited", version=1)
+@dataclass(frozen=True)
+class TicksWaited(DomainEvent):
+    ticks: int
+
+
+@event_type("SensorChanged", version=1)
+@dataclass(frozen=True)
+class SensorChanged(DomainEvent):
+    """A sensor bit changed; a change to 1 is presented to the DRAMA unit ``unit``."""
+
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("ActuatorChanged", version=1)
+@dataclass(frozen=True)
+class ActuatorChanged(DomainEvent):
+    """A motor bit changed because the network drove it (arm up/down, head turned/centred)."""
+
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("SoundPlayed", version=1)
+@dataclass(frozen=True)
+class SoundPlayed(DomainEvent):
+    """The loudspeaker replayed the slot of ``key`` (2 s) because its unit became active."""
+
+    key: int
+    text: str
+    tick: int
+
+
+@event_type("ConnectionsErased", version=1)
+@dataclass(frozen=True)
+class ConnectionsErased(DomainEvent):
+    """Every connection between the two modalities (both directions) was erased and frozen."""
+
+    modality_a: str
+    modality_b: str
+
+
+@event_type("KnowledgeLoaded", version=1)
+@dataclass(frozen=True)
+class KnowledgeLoaded(DomainEvent):
+    """Network parameters were downloaded into the doll (the paper's transfer of knowledge).
+
+    ``params`` is the exported parameter document itself, so the fold needs no file.
+    """
+
+    source: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@event_type("ItemDemonstrated", version=1)
+@dataclass(frozen=True)
+class ItemDemonstrated(DomainEvent):
+    """The scripted demonstrator finished one trial of a lesson item (ground truth for evaluate).
+
+    ``trigger`` retrieves the item (``key:K``, ``touch:SWITCH``, ``show:MOVE``), ``targets`` are
+    the units it should bring back, in order, and ``delays`` the intended ticks between
+    consecutive targets (for a sentence the first delay is from the trigger to the first word).
+    """
+
+    item: str
+    trigger: str
+    targets: tuple[str, ...]
+    delays: tuple[int, ...]
+    trial: int
+    kind: str = "sequence"
+
+
+@event_type("RetrievalChecked", version=1)
+@dataclass(frozen=True)
+class RetrievalChecked(DomainEvent):
+    """The demonstrator checked an item with learning paused (the paper's verification press)."""
+
+    item: str
+    trigger: str
+    correct: bool
+    retrieved: tuple[str, ...]
+    trial: int
+
+
+@event_type("LessonCompleted", version=1)
+@dataclass(frozen=True)
+class LessonCompleted(DomainEvent):
+    lesson: str
+    effort: dict[str, Any] = field(default_factory=dict)

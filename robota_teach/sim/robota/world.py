@@ -1,0 +1,171 @@
+"""A simulated Robota session: body + event detectors + DRAMA, driven by acts, recording events.
+
+Data flow of one act: the demonstrator's act -> the body's sensor bits -> the detectors forward
+the changes as ``SensorChanged`` events -> rising bits are presented to the network (through
+the same fold the store is projected with) -> units the network fires drive the motors and the
+loudspeaker -> ``ActuatorChanged`` / ``SoundPlayed`` events. Every act takes one tick (the
+demonstrator does one thing a tick); network edits and lesson bookkeeping take none.
+
+``replay`` rebuilds a world from a stored stream by re-applying its acts and checks that the
+regenerated events equal the stored ones, so a command always starts from the true state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from robota_teach.core.errors import RobotaTeachError
+from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
+from robota_teach.core.robota import fold, network
+from robota_teach.core.robota.events import (
+    ActuatorChanged,
+    ConnectionsErased,
+    DemonstratorMoved,
+    DollTilted,
+    ItemDemonstrated,
+    KeyPressed,
+    KnowledgeLoaded,
+    LessonCompleted,
+    RetrievalChecked,
+    SensorChanged,
+    SoundPlayed,
+    SoundRecorded,
+    SwitchTouched,
+    TicksWaited,
+)
+from robota_teach.core.robota.units import modality
+from robota_teach.core.session import SessionStarted
+from robota_teach.sim.robota.body import BitWrite, Body
+from robota_teach.sim.robota.detectors import EventDetectors
+
+SENSOR_ACTS = (KeyPressed, SwitchTouched, DollTilted, DemonstratorMoved)
+TIMED_ACTS = (*SENSOR_ACTS, SoundRecorded)
+EDITS = (ConnectionsErased, KnowledgeLoaded)
+BOOKKEEPING = (ItemDemonstrated, RetrievalChecked, LessonCompleted)
+DERIVED = (SensorChanged, ActuatorChanged, SoundPlayed)
+
+
+class ReplayMismatchError(RobotaTeachError):
+    """A stored stream does not re-simulate to itself (a corrupted or foreign stream)."""
+
+
+@dataclass(frozen=True)
+class Firing:
+    tick: int
+    unit: str
+    driven: bool  # fired by the network, not by an input
+
+
+class RobotaWorld:
+    def __init__(self, started: SessionStarted) -> None:
+        self.started = started
+        self.keys = int(started.settings.get("keys", 8))
+        self.body = Body()
+        self.detectors = EventDetectors()
+        self.fold = fold.start(started.settings, record=self._on_fired)
+        self.clock = 0
+        self.log: list[NewEvent] = [NewEvent(started, 0)]
+        self.firings: list[Firing] = []
+        self._pending: list[tuple[int, int, DomainEvent]] = []
+        self._seq = 0
+
+    # ---- building ---------------------------------------------------------------------------
+
+    @classmethod
+    def replay(cls, stream: list[StoredEvent]) -> RobotaWorld:
+        if not stream or not isinstance(stream[0].event, SessionStarted):
+            raise ReplayMismatchError("the stream does not start with SessionStarted")
+        world = cls(stream[0].event)
+        for stored in stream[1:]:
+            if not isinstance(stored.event, DERIVED):
+                world.act(stored.event, stored.tick)
+        regenerated = [(e.event, e.tick) for e in world.log]
+        recorded = [(s.event, s.tick) for s in stream]
+        if regenerated != recorded:
+            raise ReplayMismatchError(
+                f"session {world.started.name!r} does not replay to its stored events"
+            )
+        return world
+
+    @property
+    def net(self) -> Any:
+        return self.fold.net
+
+    # ---- acting ----------------------------------------------------------------------------
+
+    def act(self, event: DomainEvent, tick: int | None = None) -> int:
+        """Apply one act/edit at ``tick`` (default: now; never before now); returns its tick."""
+        at = self.clock if tick is None else max(tick, self.clock)
+        self.advance(at)
+        self._emit(at, event)
+        if isinstance(event, EDITS):
+            fold.apply_event(self.fold, event, at)
+        elif isinstance(event, TicksWaited):
+            fold.apply_event(self.fold, event, at)
+            self.advance(at + event.ticks)
+        elif isinstance(event, TIMED_ACTS):
+            self._sense(at, event)
+            self.advance(at + 1)
+        return at
+
+    def advance(self, until: int) -> None:
+        """Run the doll up to (not including) tick ``until`` and record what happened."""
+        if until <= self.clock:
+            return
+        self.fold.driver.settle(until, self._on_fired)  # type: ignore[union-attr]
+        self._write(self.body.due(until))
+        self.clock = until
+        ready = sorted(p for p in self._pending if p[0] < until)
+        self._pending = [p for p in self._pending if p[0] >= until]
+        self.log.extend(NewEvent(event, tick) for tick, _seq, event in ready)
+
+    def _sense(self, at: int, event: DomainEvent) -> None:
+        self._write(self.body.due(at))
+        if isinstance(event, KeyPressed):
+            writes = self.body.key_pressed(at, event.key)
+        elif isinstance(event, SwitchTouched):
+            writes = self.body.switch_touched(at, event.switch)
+        elif isinstance(event, DollTilted):
+            writes = self.body.tilted(at, event.posture)
+        elif isinstance(event, DemonstratorMoved):
+            writes = self.body.move_seen(at, event.move)
+        else:
+            assert isinstance(event, SoundRecorded)
+            self.body.record_slot(event.key, event.text)
+            return
+        for tick, unit, value in self.detectors.forward(writes):
+            changed = SensorChanged(unit, value, tick)
+            self._emit(tick, changed)
+            fold.apply_event(self.fold, changed, tick)
+        fold.flush(self.fold)
+
+    def _on_fired(self, tick: int, fired: list[str], inputs: list[str]) -> None:
+        self._write(self.body.due(tick))
+        for unit in fired:
+            driven = unit not in inputs
+            self.firings.append(Firing(tick, unit, driven))
+            if not driven:
+                continue
+            if modality(unit) == "motor":
+                self._write(self.body.motor_fired(tick, unit))
+            elif modality(unit) == "key":
+                slot = self.body.slot_requested(tick, int(unit.split(":")[1]))
+                if slot is not None:
+                    self._emit(slot[0], SoundPlayed(int(unit.split(":")[1]), slot[1], slot[0]))
+
+    def _write(self, writes: list[BitWrite]) -> None:
+        for tick, unit, value in self.detectors.forward(writes):
+            if modality(unit) == "motor":
+                self._emit(tick, ActuatorChanged(unit, value, tick))
+            else:
+                self._emit(tick, SensorChanged(unit, value, tick))
+
+    def _emit(self, tick: int, event: DomainEvent) -> None:
+        self._seq += 1
+        self._pending.append((tick, self._seq, event))
+
+    # ---- reading ---------------------------------------------------------------------------
+
+    def matrices_bytes(self) -> bytes:
+        return network.matrices_bytes(self.net)
