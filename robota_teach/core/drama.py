@@ -38,6 +38,7 @@ import numpy as np
 import numpy.typing as npt
 
 from robota_teach.core import drama_io
+from robota_teach.core.drama_learning import Slots, associate
 from robota_teach.core.drama_params import Connection, DramaParams, modality
 from robota_teach.core.errors import NotFoundError, ValidationError
 
@@ -61,6 +62,8 @@ class Drama:
         n = len(self.units)
         self._tp: FloatArray = np.zeros((n, n))
         self._cf: FloatArray = np.zeros((n, n))
+        self._tp_alt: FloatArray = np.zeros((n, n))
+        self._cf_alt: FloatArray = np.zeros((n, n))
         self._fixed = np.zeros((n, n), dtype=bool)
         self._blocked = np.zeros((len(self._modalities),) * 2, dtype=bool)
         self._reset_diagonal()
@@ -279,21 +282,15 @@ class Drama:
         src, dst, sample = src[ok], dst[ok], sample[ok]
         if src.size == 0:
             return
-        p = self.params
-        cf, tp = self._cf[src, dst], self._tp[src, dst]
-        fresh = cf <= 0
-        safe_tp = np.where(fresh, 1.0, tp)
-        gap = np.abs(np.log(sample) - np.log(safe_tp)) / abs(self._log_decay)
-        agree = ~fresh & ((gap <= p.learn_tolerance) | (not p.contradict))
-        weight = cf / p.a
-        mean = (tp * weight + sample) / (weight + 1.0)  # eq. 1
-        new_tp = np.where(fresh, sample, np.where(agree, mean, tp))
-        new_cf = np.where(fresh | agree, cf + p.a, cf - p.a)  # eq. 2 (and its contradiction)
-        gone = new_cf <= p.a * 1e-9
-        new_tp[gone] = 0.0
-        new_cf[gone] = 0.0
-        self._tp[src, dst] = new_tp
-        self._cf[src, dst] = new_cf
+        mats = self._slot_matrices()
+        old = Slots(*(m[src, dst] for m in mats))
+        new = associate(old, sample, self.params, self._log_decay)
+        for m, values in zip(mats, new, strict=True):
+            m[src, dst] = values
+
+    def _slot_matrices(self) -> Slots:
+        """The four per-connection matrices (views, not copies)."""
+        return Slots(self._tp, self._cf, self._tp_alt, self._cf_alt)
 
     # -------------------------------------------------------- predefined knowledge, bias
     def set_fixed(
@@ -312,6 +309,8 @@ class Drama:
         value = self.params.fixed_cf if cf is None else float(cf)
         if not (value > 0 and math.isfinite(value)):
             raise ValidationError(f"fixed cf must be positive, got {cf!r}")
+        for m in self._slot_matrices():
+            m[s, d] = 0.0
         self._tp[s, d] = self.params.decay**delay
         self._cf[s, d] = value
         self._fixed[s, d] = True
@@ -331,8 +330,8 @@ class Drama:
         if keep_fixed:
             pair &= ~self._fixed
         removed = int(np.count_nonzero(pair & ((self._cf > 0) | self._fixed)))
-        self._tp[pair] = 0.0
-        self._cf[pair] = 0.0
+        for m in self._slot_matrices():
+            m[pair] = 0.0
         self._fixed[pair] = False
         self._blocked[ma, mb] = self._blocked[mb, ma] = True
         self._derived_changed()
@@ -355,8 +354,9 @@ class Drama:
         return self._modalities.index(name)
 
     def _reset_diagonal(self) -> None:
+        for m in self._slot_matrices():
+            np.fill_diagonal(m, 0.0)
         np.fill_diagonal(self._tp, self.params.decay)
-        np.fill_diagonal(self._cf, 0.0)
         np.fill_diagonal(self._fixed, True)
 
     def _derived_changed(self) -> None:
@@ -389,11 +389,10 @@ class Drama:
         return self._tp.copy(), self._cf.copy(), self._fixed.copy()
 
     def matrices_bytes(self) -> bytes:
-        """tp, cf (little-endian float64) and fixed (uint8), row-major: a deterministic dump."""
-        return b"".join(
-            (self._tp.astype("<f8").tobytes(), self._cf.astype("<f8").tobytes(),
-             self._fixed.astype(np.uint8).tobytes())
-        )
+        """tp, cf, tp_alt, cf_alt (little-endian float64) and fixed (uint8),
+        each row-major: a deterministic dump of everything learned."""
+        parts = [m.astype("<f8").tobytes() for m in self._slot_matrices()]
+        return b"".join([*parts, self._fixed.astype(np.uint8).tobytes()])
 
     def matrices_digest(self) -> str:
         return hashlib.sha256(self.matrices_bytes()).hexdigest()

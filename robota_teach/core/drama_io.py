@@ -4,8 +4,11 @@ Knowledge format (JSON-able, tuples for sequences, so it fits an event payload):
 
     {"format": "drama-knowledge", "version": 1, "decay": 0.98,
      "units": ("key:1", ...),
-     "connections": ((src, dst, tp, cf, fixed), ...),   # off-diagonal, row-major order
+     "connections": ((src, dst, tp, cf, fixed, tp_alt, cf_alt), ...),
      "erased": ((modality_a, modality_b), ...)}
+
+Connections are off-diagonal, in row-major order. A 5-tuple (src, dst, tp, cf, fixed) is also
+accepted on load (no challenger), e.g. for hand-written predefined knowledge.
 """
 
 from __future__ import annotations
@@ -48,8 +51,10 @@ def _stored(net: Drama) -> npt.NDArray[np.bool_]:
 def export_knowledge(net: Drama) -> dict[str, Any]:
     rows, cols = np.nonzero(_stored(net))
     names = net.units
+    tp, cf, tpa, cfa = net._slot_matrices()
     conns = tuple(
-        (names[s], names[d], float(net._tp[s, d]), float(net._cf[s, d]), bool(net._fixed[s, d]))
+        (names[s], names[d], float(tp[s, d]), float(cf[s, d]), bool(net._fixed[s, d]),
+         float(tpa[s, d]), float(cfa[s, d]))
         for s, d in zip(rows.tolist(), cols.tolist(), strict=True)
     )
     return {
@@ -76,38 +81,47 @@ def load_knowledge(net: Drama, data: dict[str, Any], replace: bool, strict: bool
     erased = [p for p in (_check_pair(net, p, strict) for p in data.get("erased", ()))
               if p is not None]
     if replace:
-        net._tp[:] = 0.0
-        net._cf[:] = 0.0
+        for m in net._slot_matrices():
+            m[:] = 0.0
         net._fixed[:] = False
         net._blocked[:] = False
         net._reset_diagonal()
-    for s, d, tp, cf, fixed in conns:
-        net._tp[s, d], net._cf[s, d], net._fixed[s, d] = tp, cf, fixed
+    mats = net._slot_matrices()
+    for s, d, fixed, values in conns:
+        for m, v in zip(mats, values, strict=True):
+            m[s, d] = v
+        net._fixed[s, d] = fixed
     for a, b in erased:
         net._blocked[a, b] = net._blocked[b, a] = True
 
 
-def _check_connection(
-    net: Drama, item: Any, strict: bool
-) -> tuple[int, int, float, float, bool] | None:
+Checked = tuple[int, int, bool, tuple[float, float, float, float]]
+
+
+def _check_connection(net: Drama, item: Any, strict: bool) -> Checked | None:
     try:
-        src, dst, tp, cf, fixed = item
-        tp, cf = float(tp), float(cf)
+        src, dst, tp, cf, fixed, *rest = item
+        numbers = [float(x) for x in (tp, cf, *rest)]
     except (TypeError, ValueError):
         raise ValidationError(
-            f"bad DRAMA connection {item!r}: need (src, dst, tp, cf, fixed)"
+            f"bad DRAMA connection {item!r}: need (src, dst, tp, cf, fixed[, tp_alt, cf_alt])"
         ) from None
+    if len(rest) not in (0, 2):
+        raise ValidationError(f"bad DRAMA connection {item!r}: 5 or 7 fields expected")
     if src not in net._index or dst not in net._index:
         if strict:
             missing = src if src not in net._index else dst
             raise ValidationError(f"DRAMA knowledge names unit {missing!r}, not in this network")
         return None
     s, d = net._index[src], net._index[dst]
-    if s == d or not (tp > 0 and math.isfinite(tp)) or not (cf >= 0 and math.isfinite(cf)):
-        raise ValidationError(f"bad DRAMA connection {src} -> {dst}: tp={tp!r} cf={cf!r}")
+    if s == d or numbers[0] <= 0 or any(not (x >= 0 and math.isfinite(x)) for x in numbers):
+        raise ValidationError(f"bad DRAMA connection {src} -> {dst}: values {numbers!r}")
     if not isinstance(fixed, bool):
         raise ValidationError(f"bad DRAMA connection {src} -> {dst}: fixed must be a bool")
-    return s, d, tp, cf, fixed
+    if not rest:
+        numbers += [0.0, 0.0]
+    tp_, cf_, tpa, cfa = numbers
+    return s, d, fixed, (tp_, cf_, tpa, cfa)
 
 
 def _check_pair(net: Drama, item: Any, strict: bool) -> tuple[int, int] | None:

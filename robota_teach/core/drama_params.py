@@ -26,19 +26,19 @@ class DramaParams:
        than ``max(cf) / T`` of its competitors (must be > 1).
     decay: lambda, the self-connection tp_ii; activation decays as ``y = lambda**age``.
     floor: a unit is active while ``lambda**age > floor``; this fixes the memory span.
-    learn_tolerance: ticks; an association whose measured delay differs from the recorded one
-       by more than this contradicts it (cf -= a) instead of confirming it (cf += a).
-    contradict: set False for the plain paper rule (every association adds a, eq. 1 averages).
+    learn_tolerance: ticks; a sample whose delay differs from tp by more than this is not
+       averaged into tp (eq. 1) but into a challenger delay (see drama_learning.py).
+    robust_tp: False gives the plain paper rule (eq. 1 averages every sample).
     fixed_cf: default confidence stored on fixed (predefined) connections; informative only.
     """
 
     a: float = 1.0
     e: float = 0.5
-    T: float = 2.0
+    T: float = 3.0
     decay: float = 0.98
     floor: float = 0.002
     learn_tolerance: float = 3.0
-    contradict: bool = True
+    robust_tp: bool = True
     fixed_cf: float = 1.0
 
     def __post_init__(self) -> None:
