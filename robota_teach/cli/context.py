@@ -6,6 +6,7 @@ import os
 
 import typer
 
+from robota_teach.app.database import open_store
 from robota_teach.storage.store import EventStore
 
 DEFAULT_DB = "robota-teach.db"
@@ -25,7 +26,7 @@ def get_store(ctx: typer.Context, create: bool = True) -> EventStore:
         root.obj = {}
     store = root.obj.get("store")
     if store is None:
-        store = EventStore.open(db_target(ctx), create=create)
+        store = open_store(db_target(ctx), create=create)
         root.obj["store"] = store
         root.call_on_close(store.close)
     return store

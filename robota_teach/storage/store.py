@@ -25,6 +25,7 @@ from robota_teach.storage.database import describe, open_engine, write_transacti
 
 Clock = Callable[[], str]
 EventLike = NewEvent | DomainEvent
+AppendListener = Callable[[Connection, str, list[StoredEvent]], None]
 
 
 def utc_now() -> str:
@@ -70,6 +71,9 @@ class EventStore:
         self.engine = engine
         self.clock = clock
         self.where = where
+        # Called inside every append's transaction, after the insert: projections use this to
+        # advance their state and tracked position atomically with the events.
+        self.listeners: list[AppendListener] = []
 
     @classmethod
     def open(cls, target: str, create: bool = True, clock: Clock = utc_now) -> EventStore:
@@ -128,7 +132,10 @@ class EventStore:
         if events is None:
             events = [decode(r.event_type, r.schema_version, r.payload) for r in raws]
         pairs = zip(rows, events, strict=True)
-        return [StoredEvent(*row[:5], row[6], row[7], ev) for row, ev in pairs]
+        stored = [StoredEvent(*row[:5], row[6], row[7], ev) for row, ev in pairs]
+        for listener in self.listeners:
+            listener(conn, stream, stored)
+        return stored
 
     def encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
         return self._encode(events)
@@ -186,12 +193,20 @@ class EventStore:
 
     def load_projection(self, name: str) -> tuple[int, str] | None:
         """The stored ``(position, state)`` of a projection, or None if it was never saved."""
-        table = schema.projections
         with self.engine.connect() as conn:
-            row = conn.execute(
-                select(table.c.position, table.c.state).where(table.c.name == name)
-            ).first()
+            return self.load_projection_in(conn, name)
+
+    def load_projection_in(self, conn: Connection, name: str) -> tuple[int, str] | None:
+        table = schema.projections
+        row = conn.execute(
+            select(table.c.position, table.c.state).where(table.c.name == name)
+        ).first()
         return None if row is None else (int(row.position), row.state)
+
+    def clear_projection(self, conn: Connection, name: str) -> None:
+        """Forget a projection's tracked state and all its checkpoints (before a rebuild)."""
+        conn.execute(schema.projections.delete().where(schema.projections.c.name == name))
+        conn.execute(schema.checkpoints.delete().where(schema.checkpoints.c.projection == name))
 
     def save_checkpoint(self, conn: Connection, name: str, position: int, state: str) -> None:
         table = schema.checkpoints
@@ -265,6 +280,17 @@ class EventStore:
                 for position, strm, version, etype, schema_v, payload, tick, at in rows:
                     event = decode(etype, schema_v, payload)
                     yield StoredEvent(position, strm, version, etype, schema_v, tick, at, event)
+
+    def iter_raw(self) -> Iterator[tuple[int, str, int, str, int, str]]:
+        """Every event undecoded, in position order: (position, stream, version, type,
+        schema version, payload), for integrity checks that must survive bad payloads."""
+        cols = schema.events.c
+        query = select(cols.position, cols.stream, cols.version, cols.event_type,
+                       cols.schema_version, cols.payload).order_by(cols.position)
+        with self.engine.connect() as conn:
+            result = conn.execute(query)
+            while rows := result.fetchmany(2000):
+                yield from (tuple(row) for row in rows)
 
     def read_raw(self, stream: str) -> list[RawEvent]:
         cols = schema.events.c

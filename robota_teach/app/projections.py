@@ -1,0 +1,202 @@
+"""Each teaching session's learned memory as a live, checkpointed projection of its events.
+
+The projection of session ``S`` is named ``memory:S``. On every append to ``S`` the new events
+are folded into the in-memory state, and in the same transaction the tracked position is
+advanced (``rt_projections``). Every so often the whole state is written as a checkpoint
+(``rt_checkpoints``), so the state at any position is the nearest checkpoint plus a fold of the
+events after it. Checkpoints are taken when at least ``max(CHECKPOINT_MIN, events / 4)`` events
+came since the last one: their total cost stays linear in the session's length while early
+positions, which time travel visits most, stay densely covered.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from sqlalchemy import Connection
+
+from robota_teach.core.errors import NotFoundError, ValidationError
+from robota_teach.core.events import StoredEvent, canonical_json
+from robota_teach.core.projection import FoldAdapter, first_difference, fold, fold_tail
+from robota_teach.core.retraction import BOOKKEEPING
+from robota_teach.core.session import SessionStarted
+from robota_teach.storage.store import EventStore
+
+CHECKPOINT_MIN = 256
+Progress = Callable[[int, int], None]
+
+
+def adapter_for(robot: str) -> FoldAdapter | None:
+    """The memory fold of ``robot``'s sessions, if that robot has one."""
+    try:
+        module = importlib.import_module(f"robota_teach.app.{robot}_memory")
+    except ModuleNotFoundError as exc:
+        if exc.name == f"robota_teach.app.{robot}_memory":
+            return None
+        raise
+    adapter: FoldAdapter = module.ADAPTER
+    return adapter
+
+
+def projection_name(session: str) -> str:
+    return f"memory:{session}"
+
+
+@dataclass
+class LiveMemory:
+    state: Any
+    position: int
+    events: int
+    since_checkpoint: int
+
+
+class MemoryProjections:
+    """Keeps every teaching session's memory up to date as events are appended."""
+
+    def __init__(
+        self, store: EventStore, adapters: dict[str, FoldAdapter] | None = None
+    ) -> None:
+        self.store = store
+        self._adapters = adapters
+        self._live: dict[str, LiveMemory] = {}
+        self._robots: dict[str, tuple[str, str]] = {}
+
+    def adapter(self, robot: str) -> FoldAdapter | None:
+        if self._adapters is not None:
+            return self._adapters.get(robot)
+        return adapter_for(robot)
+
+    def attach(self) -> MemoryProjections:
+        self.store.listeners.append(self.on_append)
+        return self
+
+    # ---- the write path ------------------------------------------------------------------
+
+    def on_append(self, conn: Connection, stream: str, stored: list[StoredEvent]) -> None:
+        adapter = self._adapter(stream, stored)
+        if adapter is None:
+            return
+        name = projection_name(stream)
+        saved = self.store.load_projection_in(conn, name)
+        tracked, last_checkpoint = _tracking(saved)
+        live = self._live.pop(stream, None)  # re-inserted only if everything below succeeds
+        if live is None or live.position != tracked:
+            live = self._load(adapter, stream, stored[0].position - 1)
+        if any(isinstance(e.event, BOOKKEEPING) for e in stored):
+            history = self.store.read_all(stream=stream, until=stored[0].position - 1)
+            live.state = fold_tail(adapter, live.state, list(history), stored)
+        else:
+            for event in stored:
+                live.state = adapter.apply(live.state, event)
+        live.position = stored[-1].position
+        live.events += len(stored)
+        live.since_checkpoint += len(stored)
+        checkpoint = self._maybe_checkpoint(conn, adapter, name, live, last_checkpoint)
+        self.store.save_projection(
+            conn, name, live.position, canonical_json({"checkpoint": checkpoint})
+        )
+        self._live[stream] = live
+
+    def _maybe_checkpoint(
+        self, conn: Connection, adapter: FoldAdapter, name: str, live: LiveMemory,
+        last: int | None,
+    ) -> int:
+        if last is not None and live.since_checkpoint < max(CHECKPOINT_MIN, live.events // 4):
+            return last
+        state = canonical_json({"events": live.events, "state": adapter.dump(live.state)})
+        self.store.save_checkpoint(conn, name, live.position, state)
+        live.since_checkpoint = 0
+        return live.position
+
+    def _adapter(self, stream: str, stored: list[StoredEvent]) -> FoldAdapter | None:
+        if stream not in self._robots:
+            first = stored[0].event
+            if stored[0].version == 1 and isinstance(first, SessionStarted):
+                self._robots[stream] = (first.robot, first.kind)
+            else:
+                info = self.store.get_session(stream)
+                self._robots[stream] = (info.robot, info.kind)
+        robot, kind = self._robots[stream]
+        return self.adapter(robot) if kind == "teaching" else None
+
+    # ---- the read path -------------------------------------------------------------------
+
+    def _load(self, adapter: FoldAdapter, stream: str, upto: int) -> LiveMemory:
+        """The memory after every event of ``stream`` up to position ``upto``."""
+        checkpoint = self.store.nearest_checkpoint(projection_name(stream), upto)
+        if checkpoint is None:
+            events = list(self.store.read_all(stream=stream, until=upto))
+            return LiveMemory(fold(adapter, events), _last(events), len(events), len(events))
+        position, text = checkpoint
+        saved = json.loads(text)
+        tail = list(self.store.read_all(stream=stream, after=position, until=upto))
+        if any(isinstance(e.event, BOOKKEEPING) for e in tail):
+            events = list(self.store.read_all(stream=stream, until=upto))
+            return LiveMemory(fold(adapter, events), _last(events), len(events), len(tail))
+        state = adapter.load(saved["state"])
+        for event in tail:
+            state = adapter.apply(state, event)
+        count = int(saved["events"]) + len(tail)
+        return LiveMemory(state, max(position, _last(tail)), count, len(tail))
+
+    def state_at(self, session: str, position: int | None = None) -> tuple[Any, int]:
+        """The session's memory at a global position (default: now), and that position."""
+        adapter = self._teaching_adapter(session)
+        upto = self.store.head_position() if position is None else position
+        if upto < 0:
+            raise ValidationError(f"--at must be a position (>= 0), not {upto}")
+        live = self._load(adapter, session, upto)
+        return live.state, upto
+
+    def rebuild(self, session: str, progress: Progress | None = None) -> Any:
+        """Fold the session from scratch and store the result as its projection."""
+        adapter = self._teaching_adapter(session)
+        name = projection_name(session)
+        with self.store.transaction() as conn:
+            events = list(self.store.read_all(stream=session))
+            state = fold(adapter, events, progress)
+            self.store.clear_projection(conn, name)
+            live = LiveMemory(state, _last(events), len(events), len(events))
+            checkpoint = self._maybe_checkpoint(conn, adapter, name, live, None)
+            self.store.save_projection(
+                conn, name, live.position, canonical_json({"checkpoint": checkpoint})
+            )
+        self._live[session] = live
+        return state
+
+    def difference_from_rebuild(self, session: str) -> str | None:
+        """Where the stored projection differs from a fresh rebuild (None when equal)."""
+        adapter = self._teaching_adapter(session)
+        tracked = self.store.load_projection(projection_name(session))
+        events = list(self.store.read_all(stream=session))
+        if tracked is None:
+            return "no stored projection (run `robota-teach rebuild`)"
+        if tracked[0] != _last(events):
+            return f"tracked position {tracked[0]} but the session's last event is {_last(events)}"
+        stored = adapter.dump(self._load(adapter, session, tracked[0]).state)
+        fresh = adapter.dump(fold(adapter, events))
+        where = first_difference(stored, fresh)
+        return None if where is None else f"state differs from a rebuild at {where}"
+
+    def _teaching_adapter(self, session: str) -> FoldAdapter:
+        info = self.store.get_session(session)
+        adapter = self.adapter(info.robot)
+        if info.kind != "teaching" or adapter is None:
+            raise NotFoundError(f"session {session!r} is a {info.kind} and has no memory")
+        return adapter
+
+
+def _tracking(saved: tuple[int, str] | None) -> tuple[int | None, int | None]:
+    """The tracked position and last checkpoint position of a stored projection row."""
+    if saved is None:
+        return None, None
+    checkpoint = json.loads(saved[1]).get("checkpoint")
+    return saved[0], None if checkpoint is None else int(checkpoint)
+
+
+def _last(events: list[StoredEvent]) -> int:
+    return events[-1].position if events else 0
