@@ -7,7 +7,7 @@ from typing import Annotated
 
 import typer
 
-from robota_teach.cli import store_cmds, teach_cmds
+from robota_teach.cli import maintenance_cmds, store_cmds, teach_cmds
 from robota_teach.cli.context import DB_ENV, DEFAULT_DB
 from robota_teach.cli.framework import new_typer, print_version
 
@@ -38,6 +38,7 @@ def main(
 
 store_cmds.register(app)
 teach_cmds.register(app)
+maintenance_cmds.register(app)
 for _module in ("khepera_cmds", "robota_cmds", "memory_cmds", "demo_cmds"):
     try:
         importlib.import_module(f"robota_teach.cli.{_module}").register(app)

@@ -1,0 +1,69 @@
+"""Rebuilding projections and retracting demonstrations."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from robota_teach.app.database import projections_of
+from robota_teach.core.errors import NotFoundError
+from robota_teach.core.retraction import (
+    EventsRetracted,
+    RetractionRestored,
+    check_restore,
+    check_retraction,
+)
+from robota_teach.storage.store import EventStore
+
+Progress = Callable[[str, int, int], None]
+
+
+def rebuild(store: EventStore, session: str | None, progress: Progress | None = None) -> list[str]:
+    """Rebuild one session's memory (or every teaching session's) from its events."""
+    memory = projections_of(store)
+    if session is not None:
+        names = [store.get_session(session).name]
+    else:
+        names = [s.name for s in store.list_sessions("teaching") if memory.adapter(s.robot)]
+    for name in names:
+        step = None if progress is None else _stage(progress, name)
+        memory.rebuild(name, step)
+    return names
+
+
+def retract(store: EventStore, session: str, from_position: int, to_position: int,
+            reason: str = "") -> dict[str, Any]:
+    """Leave a range of the session's events out of its memory, by appending a retraction."""
+    _teaching(store, session)
+    events = store.read_stream(session)
+    check_retraction(events, from_position, to_position)
+    count = sum(1 for e in events if from_position <= e.position <= to_position)
+    (stored,) = store.append(
+        session, [EventsRetracted(from_position, to_position, reason)], events[-1].version
+    )
+    return {"session": session, "retraction_position": stored.position, "events_left_out": count,
+            "from": from_position, "to": to_position}
+
+
+def restore(store: EventStore, session: str, retraction_position: int) -> dict[str, Any]:
+    """Undo a retraction: the events it named count again."""
+    _teaching(store, session)
+    events = store.read_stream(session)
+    check_restore(events, retraction_position)
+    (stored,) = store.append(
+        session, [RetractionRestored(retraction_position)], events[-1].version
+    )
+    return {"session": session, "restored": retraction_position, "position": stored.position}
+
+
+def _teaching(store: EventStore, session: str) -> None:
+    info = store.get_session(session)
+    if info.kind != "teaching":
+        raise NotFoundError(f"session {session!r} is a {info.kind}; only teaching is retracted")
+
+
+def _stage(progress: Progress, name: str) -> Callable[[int, int], None]:
+    def report(done: int, total: int) -> None:
+        progress(name, done, total)
+
+    return report

@@ -1,0 +1,89 @@
+"""Deterministic replay: re-execute a session's teaching commands and compare.
+
+Each robot's application module provides ``regenerate(events, progress) -> list[NewEvent]``:
+it reads the teaching *commands* out of the stored events (which primitive was moulded, which
+key pressed, which scaffold changed), re-executes them in a fresh simulator seeded from the
+session's ``SessionStarted``, and returns the events that produces. Replay then compares them
+with the stored ones, payloads byte for byte (canonical JSON), ticks included, wall-clock times
+aside; and checks that a rebuild of the memory equals the stored projection.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from robota_teach.app.database import projections_of
+from robota_teach.app.lessons import robot_module
+from robota_teach.core.errors import NotFoundError
+from robota_teach.core.events import NewEvent, StoredEvent, encode
+from robota_teach.storage.store import EventStore
+
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass
+class ReplayReport:
+    session: str
+    events: int
+    regenerated: int
+    divergence: str | None = None
+    memory: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        return self.divergence is None and self.memory is None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"session": self.session, "events": self.events, "regenerated": self.regenerated,
+                "ok": self.ok, "divergence": self.divergence, "memory": self.memory}
+
+
+def replay(store: EventStore, session: str, verify: bool = True,
+           progress: Progress | None = None) -> ReplayReport:
+    info = store.get_session(session)
+    if info.kind != "teaching":
+        raise NotFoundError(f"session {session!r} is a {info.kind}; replay a teaching session")
+    module = robot_module(info.robot)
+    stored = store.read_stream(session)
+    regenerated = module.regenerate(stored, progress)
+    report = ReplayReport(session, len(stored), len(regenerated))
+    if verify:
+        report.divergence = first_divergence(stored, regenerated)
+        memory = projections_of(store)
+        if memory.adapter(info.robot) is not None:
+            report.memory = memory.difference_from_rebuild(session)
+    return report
+
+
+def first_divergence(stored: Sequence[StoredEvent], regenerated: Sequence[NewEvent]) -> str | None:
+    """Name the first stored event the regenerated ones disagree with, or None."""
+    for old, new in zip(stored, regenerated, strict=False):
+        where = f"position {old.position} ({old.event_type}, version {old.version})"
+        if old.event_type != new.event.event_type:
+            return f"{where}: field 'type': stored {old.event_type!r}, regenerated " \
+                   f"{new.event.event_type!r}"
+        if old.tick != new.tick:
+            return f"{where}: field 'tick': stored {old.tick}, regenerated {new.tick}"
+        old_text, new_text = encode(old.event), encode(new.event)
+        if old_text != new_text:
+            name, a, b = _first_field(json.loads(old_text), json.loads(new_text))
+            return f"{where}: field {name!r}: stored {a}, regenerated {b}"
+    if len(stored) != len(regenerated):
+        return (f"stored {len(stored)} events, regenerated {len(regenerated)}: the first "
+                f"{min(len(stored), len(regenerated))} agree")
+    return None
+
+
+def _first_field(old: dict[str, Any], new: dict[str, Any]) -> tuple[str, str, str]:
+    for key in sorted(set(old) | set(new)):
+        if old.get(key) != new.get(key):
+            return key, _show(old.get(key)), _show(new.get(key))
+    return "payload", "(canonical form differs)", ""
+
+
+def _show(value: Any, width: int = 120) -> str:
+    text = json.dumps(value, sort_keys=True)
+    return text if len(text) <= width else text[: width - 1] + "…"

@@ -1,0 +1,102 @@
+"""Keeping memories honest: rebuild, retract, restore, check and replay."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from robota_teach.app import integrity, maintenance
+from robota_teach.cli.context import get_store
+from robota_teach.cli.framework import console, fail, print_json
+from robota_teach.cli.teach_cmds import progress_bar, render_mapping
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
+Session = Annotated[str, typer.Argument(help="A teaching session.")]
+
+
+def register(app: typer.Typer) -> None:
+    app.command("rebuild")(rebuild)
+    app.command("retract")(retract)
+    app.command("restore")(restore)
+    app.command("check")(check)
+    app.command("replay")(replay)
+
+
+def rebuild(
+    ctx: typer.Context,
+    session: Annotated[str | None, typer.Argument(help="Session (default: all).")] = None,
+) -> None:
+    """Rebuild learned memories from scratch, from the event log."""
+    store = get_store(ctx, create=False)
+    with progress_bar("rebuilding") as progress:
+        names = maintenance.rebuild(store, session, progress)
+    console.print(f"Rebuilt {len(names)} session memor{'y' if len(names) == 1 else 'ies'}.")
+
+
+def retract(
+    ctx: typer.Context,
+    session: Session,
+    from_position: Annotated[int, typer.Option("--from", help="First position to leave out.")],
+    to_position: Annotated[int, typer.Option("--to", help="Last position to leave out.")],
+    reason: Annotated[str, typer.Option("--reason", help="Why (kept in the log).")] = "",
+    as_json: JsonFlag = False,
+) -> None:
+    """Forget a bad demonstration: its events stay in the log but leave the memory."""
+    store = get_store(ctx, create=False)
+    result = maintenance.retract(store, session, from_position, to_position, reason)
+    print_json(result) if as_json else render_mapping(result)
+
+
+def restore(
+    ctx: typer.Context,
+    session: Session,
+    retraction: Annotated[int, typer.Argument(help="Position of the retraction to undo.")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Undo a retraction."""
+    store = get_store(ctx, create=False)
+    result = maintenance.restore(store, session, retraction)
+    print_json(result) if as_json else render_mapping(result)
+
+
+def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
+    """Verify the database: positions, versions, payloads, and every memory against a rebuild."""
+    store = get_store(ctx, create=False)
+    with progress_bar("checking") as progress:
+        report = integrity.check_database(store, progress)
+    if as_json:
+        print_json(report.to_dict())
+    else:
+        console.print(
+            f"{report.events} events, {report.sessions} sessions, "
+            f"{report.projections} memories checked: "
+            + ("OK" if report.ok else f"{len(report.problems)} problem(s)")
+        )
+        for problem in report.problems[:20]:
+            console.print(f"  - {problem}")
+    if not report.ok:
+        raise typer.Exit(1)
+
+
+def replay(
+    ctx: typer.Context,
+    session: Session,
+    verify: Annotated[
+        bool, typer.Option("--verify", help="Compare regenerated events and memory.")
+    ] = False,
+    as_json: JsonFlag = False,
+) -> None:
+    """Re-execute a session's teaching commands in a fresh simulator, from its recorded seed."""
+    from robota_teach.app import replay as replay_service
+
+    store = get_store(ctx, create=False)
+    with progress_bar(f"replaying {session}") as progress:
+        report = replay_service.replay(store, session, verify, progress)
+    data = report.to_dict()
+    if as_json:
+        print_json(data)
+    else:
+        render_mapping(data)
+    if verify and not report.ok:
+        fail(report.divergence or "replay diverged")
