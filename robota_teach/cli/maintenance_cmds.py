@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from robota_teach.app import integrity, maintenance
+from robota_teach.app import replay as replay_service
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import console, fail, print_json
 from robota_teach.cli.teach_cmds import progress_bar, render_mapping
@@ -88,8 +89,6 @@ def replay(
     as_json: JsonFlag = False,
 ) -> None:
     """Re-execute a session's teaching commands in a fresh simulator, from its recorded seed."""
-    from robota_teach.app import replay as replay_service
-
     store = get_store(ctx, create=False)
     with progress_bar(f"replaying {session}") as progress:
         report = replay_service.replay(store, session, verify, progress)
