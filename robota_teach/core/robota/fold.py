@@ -53,8 +53,8 @@ class NetworkDriver:
         """Run the network without input up to (not including) tick ``until``."""
         if until <= self.clock:
             return
-        for when, fired in network.advance(self.net, until - self.clock):
-            record(when, fired, [])
+        for offset, fired in network.advance(self.net, until - self.clock):
+            record(self.clock + offset, fired, [])
         self.clock = until
 
     def present(self, tick: int, inputs: list[str], record: Recorder = _ignore) -> list[str]:

@@ -11,6 +11,7 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
+from robota_teach.core.drama_params import DramaParams
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.robota.units import (
     DEFAULT_KEYS,
@@ -65,6 +66,7 @@ class Lesson:
     teaching: Teaching
     items: tuple[Item, ...]
     vocabulary: dict[str, int] = field(default_factory=dict)
+    drama: dict[str, Any] = field(default_factory=dict)  # DRAMA parameter overrides
 
 
 class _Where:
@@ -122,12 +124,19 @@ def parse_lesson(text: str, filename: str = "lesson.toml") -> Lesson:
     if not items:
         raise where.error(None, 0, None, "a lesson needs at least one [[sequence]] or [[sentence]]")
     unknown = set(data) - {"name", "robot", "description", "keys", "seed", "teaching", "words",
-                           "sequence", "sentence"}
+                           "sequence", "sentence", "drama"}
     if unknown:
         key = sorted(unknown)[0]
         raise where.error(None, 0, key, "unknown field")
+    drama = data.get("drama", {})
+    if not isinstance(drama, dict):
+        raise where.error(None, 0, "drama", "must be a table of DRAMA parameters")
+    try:
+        DramaParams.from_dict(dict(drama))
+    except ValidationError as exc:
+        raise where.error("drama", 0, None, str(exc)) from None
     return Lesson(name, str(data.get("description", "")), keys, seed, teaching, tuple(items),
-                  vocabulary)
+                  vocabulary, dict(drama))
 
 
 def _teaching(raw: Any, where: _Where) -> Teaching:

@@ -32,11 +32,20 @@ def tick(net: Drama, inputs: list[str], learn: bool) -> list[str]:
 
 
 def advance(net: Drama, ticks: int) -> list[tuple[int, list[str]]]:
-    """Run ``ticks`` input-free ticks (the fast idle path); the firings, grouped by tick."""
+    """Run ``ticks`` input-free ticks (the fast idle path); the firings grouped by tick, as
+    offsets from the first of those ticks."""
+    start = net.clock
     grouped: dict[int, list[str]] = {}
     for when, unit in net.advance_idle(ticks):
-        grouped.setdefault(when, []).append(net.units[unit])
+        grouped.setdefault(when - start, []).append(net.units[unit])
     return sorted(grouped.items())
+
+
+def quiet_copy(net: Drama) -> Drama:
+    """A copy whose activity has died away (its trace left to decay on the idle path)."""
+    twin = net.copy()
+    twin.advance_idle(twin.memory_ticks + 1)
+    return twin
 
 
 def retrieve(net: Drama, trigger: list[str], max_ticks: int | None) -> list[tuple[int, str]]:

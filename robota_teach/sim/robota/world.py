@@ -88,6 +88,20 @@ class RobotaWorld:
             )
         return world
 
+    @classmethod
+    def for_run(
+        cls, started: SessionStarted, net: Any, slots: dict[int, str], trigger: str
+    ) -> RobotaWorld:
+        """A doll performing with a trained network (learning off), for a recorded run."""
+        world = cls(started)
+        world.fold.driver = fold.NetworkDriver(net, learn=False)
+        world.body.slots = dict(slots)
+        kind, _, posture = trigger.partition(":")
+        if kind == "tilt" and posture == world.body.posture:  # lie it down first, unrecorded
+            world.body.posture = "horizontal" if posture == "vertical" else "vertical"
+            world.detectors.bits = {f"tilt:{world.body.posture}": 1}
+        return world
+
     @property
     def net(self) -> Any:
         return self.fold.net

@@ -1,0 +1,155 @@
+"""Robota teaching verbs (press, touch, show, tilt, record, wait) and ``drama`` network commands.
+
+Each command parses its arguments, calls one function of ``robota_teach.app.robota`` (which
+checks the session is a robota one and the key, switch or movement is valid) and prints what
+the doll's detectors saw and what it did.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+
+from robota_teach.cli.context import get_store
+from robota_teach.cli.framework import console, new_typer, print_json
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
+SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
+
+drama_app = new_typer("Inspect and edit a Robota session's DRAMA network.")
+
+
+def register(app: typer.Typer) -> None:
+    for name, command in (("press", press), ("touch", touch), ("show", show), ("tilt", tilt),
+                          ("record", record), ("wait", wait)):
+        app.command(name)(command)
+    app.add_typer(drama_app, name="drama")
+
+
+def _app() -> Any:
+    from robota_teach.app import robota
+
+    return robota
+
+
+def _report(result: dict[str, Any], as_json: bool, what: str) -> None:
+    if as_json:
+        print_json(result)
+        return
+    console.print(f"{what}: {result['events']} event(s) recorded in {result['session']!r}; "
+                  f"now at tick {result['clock']}.")
+    for kind in ("sensors", "actuators"):
+        for bit in result[kind]:
+            console.print(f"  tick {bit['tick']:>7}  {bit['unit']} -> {bit['value']}")
+    for sound in result["sounds"]:
+        console.print(f"  tick {sound['tick']:>7}  plays slot {sound['key']}: {sound['text']!r}")
+
+
+def press(ctx: typer.Context, session: SessionArg,
+          key: Annotated[str, typer.Argument(help="Key number, 1..N.")],
+          as_json: JsonFlag = False) -> None:
+    """Press KEY on the doll's keyboard."""
+    _report(_app().press(get_store(ctx), session, key), as_json, f"press {key}")
+
+
+def touch(ctx: typer.Context, session: SessionArg,
+          switch: Annotated[str, typer.Argument(
+              help="foot_left, foot_right, hand_left, hand_right or mouth.")],
+          as_json: JsonFlag = False) -> None:
+    """Touch one of the doll's switches."""
+    _report(_app().touch(get_store(ctx), session, switch), as_json, f"touch {switch}")
+
+
+def show(ctx: typer.Context, session: SessionArg,
+         move: Annotated[str, typer.Argument(
+             help="The demonstrator's movement: hand-left, hand-right, look-left, look-right.")],
+         as_json: JsonFlag = False) -> None:
+    """Make a movement in front of the doll (it mirrors it through its predefined wiring)."""
+    _report(_app().show(get_store(ctx), session, move), as_json, f"show {move}")
+
+
+def tilt(ctx: typer.Context, session: SessionArg,
+         posture: Annotated[str | None, typer.Option(
+             "--to", help="horizontal or vertical (default: the other posture).")] = None,
+         as_json: JsonFlag = False) -> None:
+    """Tilt the doll (upright <-> lying)."""
+    _report(_app().tilt(get_store(ctx), session, posture), as_json, "tilt")
+
+
+def record(ctx: typer.Context, session: SessionArg,
+           key: Annotated[str, typer.Argument(help="Key number whose sound slot to record.")],
+           text: Annotated[str, typer.Argument(help="What the 2-second recording says.")],
+           as_json: JsonFlag = False) -> None:
+    """Record the sound slot of KEY (TEXT stands for the recording)."""
+    _report(_app().record(get_store(ctx), session, key, text), as_json, f"record {key}")
+
+
+def wait(ctx: typer.Context, session: SessionArg,
+         ticks: Annotated[int, typer.Argument(help="Ticks of 50 ms to let pass.")],
+         as_json: JsonFlag = False) -> None:
+    """Let TICKS ticks pass (the doll keeps acting on what it retrieves)."""
+    _report(_app().wait(get_store(ctx), session, ticks), as_json, f"wait {ticks}")
+
+
+@drama_app.command("show")
+def drama_show(
+    ctx: typer.Context, session: SessionArg,
+    limit: Annotated[int, typer.Option("--limit", min=1, help="How many to list.")] = 20,
+    plot: Annotated[Path | None, typer.Option("--plot", help="Heatmap of cf to a PNG.")] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """The strongest connections of the session's network, by unit name, with tp and cf."""
+    result = _app().drama_show(get_store(ctx, create=False), session, limit, plot)
+    if as_json:
+        print_json(result)
+        return
+    table = Table("source", "target", "tp", "cf", "delay (ticks)", "fixed")
+    for c in result["strongest"]:
+        table.add_row(c["src"], c["dst"], f"{c['tp']:.4f}", f"{c['cf']:g}",
+                      f"{c['delay_ticks']:g}", "yes" if c["fixed"] else "")
+    console.print(table)
+    erased = ", ".join(f"{a}-{b}" for a, b in result["erased"]) or "none"
+    console.print(f"{result['connections']} connection(s) over {result['units']} units; "
+                  f"erased modality pairs: {erased}")
+    if "plot" in result:
+        console.print(f"heatmap written to {result['plot']}")
+
+
+@drama_app.command("erase")
+def drama_erase(
+    ctx: typer.Context, session: SessionArg,
+    modality_a: Annotated[str, typer.Argument(help="ir, switch, tilt, key or motor.")],
+    modality_b: Annotated[str, typer.Argument(help="ir, switch, tilt, key or motor.")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Erase (and stop learning) every connection between two modalities."""
+    result = _app().drama_erase(get_store(ctx), session, modality_a, modality_b)
+    _report(result, as_json, f"erase {modality_a}-{modality_b}")
+
+
+@drama_app.command("export")
+def drama_export(
+    ctx: typer.Context, session: SessionArg,
+    output: Annotated[Path, typer.Option("-o", "--output", help="JSON file to write.")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Write the network's knowledge (all connections) to a JSON file."""
+    result = _app().drama_export(get_store(ctx, create=False), session, output)
+    if as_json:
+        print_json(result)
+        return
+    console.print(f"{result['connections']} connection(s) of {session!r} written to "
+                  f"{result['file']}.")
+
+
+@drama_app.command("load")
+def drama_load(
+    ctx: typer.Context, session: SessionArg,
+    file: Annotated[Path, typer.Argument(help="A file written by `drama export`.")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Download knowledge into the session's network, replacing its connections."""
+    _report(_app().drama_load(get_store(ctx), session, file), as_json, f"load {file.name}")

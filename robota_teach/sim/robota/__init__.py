@@ -1,0 +1,1 @@
+"""The simulated Robota doll: body, event detectors, demonstrator, noise, world, teacher."""
