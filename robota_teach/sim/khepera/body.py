@@ -34,6 +34,7 @@ LIGHT_D0 = 30.0  # cm; intensity 1 / (1 + (d / D0)^2)
 LIGHT_DIFFUSE = 0.2  # share of light a sensor gets whatever way it faces
 AMBIENT_NOISE = 4.0  # counts
 LIGHT_FLOOR = 20.0  # a drop below dark smaller than this is not light
+LIGHT_REL_FLOOR = 12.0  # drop above the least-lit sensor's that counts as facing the lamp
 LIGHT_MAX_DISTANCE = 150.0  # cm, reported when no light is detected
 
 # --- gripper ------------------------------------------------------------------------------------
@@ -54,4 +55,4 @@ GREY_BACKGROUND = 170.0
 GREY_CONTAINER = 220.0
 GREY_BAR = 30.0
 CAMERA_NOISE = 6.0
-BAR_THRESHOLD = 99.5  # pixel values (rounded) below 100 are dark
+BAR_DARK_BELOW = 100  # pixels darker than this grey level belong to a bar

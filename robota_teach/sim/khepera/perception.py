@@ -44,27 +44,39 @@ def repulsive(proximity: list[int]) -> tuple[float, float]:
 def light(ambient: list[int]) -> tuple[float, float]:
     """Estimated distance (cm) and bearing (rad) of a lit lamp from the ambient readings.
 
-    Each sensor's drop below the dark level is a vector along its direction; their sum gives the
-    bearing. The brightest sensor's drop, corrected for how far it faces away from that bearing,
-    inverts the intensity model to a distance. No light: (LIGHT_MAX_DISTANCE, 0).
+    A sensor's drop below the dark level is ``I * SPAN * (diffuse + (1 - diffuse) cos+)`` for a
+    lamp of intensity I at the angle between the sensor's axis and the lamp. The smallest drop is
+    the diffuse part (some sensor always faces more than 90 degrees away); what remains is linear
+    in (cos, sin) of the bearing over the sensors that face the lamp, so a least-squares fit over
+    them gives the bearing without the bias of the uneven sensor spacing, and the fitted amplitude
+    plus the diffuse part inverts the intensity model to a distance.
+    No light detected: (LIGHT_MAX_DISTANCE, 0).
     """
-    vx = vy = 0.0
-    best_drop, best_k = 0.0, -1
-    for k in range(8):
-        drop = B.AMBIENT_DARK - ambient[k]
-        if drop > B.LIGHT_FLOOR:
-            ux, uy = _UNIT[k]
-            vx += drop * ux
-            vy += drop * uy
-            if drop > best_drop:
-                best_drop, best_k = drop, k
-    if best_k < 0:
+    drops = [B.AMBIENT_DARK - v for v in ambient]
+    if max(drops) <= B.LIGHT_FLOOR:
         return B.LIGHT_MAX_DISTANCE, 0.0
-    bearing = math.atan2(vy, vx)
-    ux, uy = _UNIT[best_k]
-    facing = ux * math.cos(bearing) + uy * math.sin(bearing)
-    gain = B.LIGHT_DIFFUSE + (1.0 - B.LIGHT_DIFFUSE) * max(facing, 0.0)
-    intensity = best_drop / (B.AMBIENT_SPAN * gain)
+    base = min(drops)
+    sxx = sxy = syy = sxr = syr = 0.0
+    n = 0
+    for k in range(8):
+        rel = drops[k] - base
+        if rel > B.LIGHT_REL_FLOOR:
+            c, s = _UNIT[k]
+            sxx += c * c
+            sxy += c * s
+            syy += s * s
+            sxr += c * rel
+            syr += s * rel
+            n += 1
+    det = sxx * syy - sxy * sxy
+    if n >= 2 and det > 1e-9:
+        a = (syy * sxr - sxy * syr) / det
+        b = (sxx * syr - sxy * sxr) / det
+    else:
+        a, b = sxr, syr  # one sensor (or none) stands out: take its direction
+    amplitude = math.hypot(a, b)
+    bearing = math.atan2(b, a) if amplitude > 0.0 else 0.0
+    intensity = (amplitude + max(base, 0.0)) / B.AMBIENT_SPAN
     if intensity >= 1.0:
         return B.ROBOT_RADIUS, bearing
     distance = B.LIGHT_D0 * math.sqrt(1.0 / intensity - 1.0) + B.ROBOT_RADIUS
@@ -73,22 +85,17 @@ def light(ambient: list[int]) -> tuple[float, float]:
 
 def bars(frame: CameraFrame) -> tuple[float, float, float]:
     """Number of dark runs on the camera line, their mean width and std-dev (pixels)."""
-    if frame.darkest() > B.BAR_THRESHOLD:
+    if frame.darkest() >= B.BAR_DARK_BELOW:
         return 0.0, 0.0, 0.0
-    widths = []
-    run = 0
-    for v in frame.pixels():
-        if v < B.BAR_THRESHOLD:
-            run += 1
-        elif run:
-            widths.append(run)
-            run = 0
-    if run:
-        widths.append(run)
+    flags = frame.pixel_bytes().translate(_DARK)
+    widths = [len(run) for run in flags.split(b"0") if run]
     n = len(widths)
     mean = sum(widths) / n
     var = sum((w - mean) ** 2 for w in widths) / n
     return float(n), mean, math.sqrt(var)
+
+
+_DARK = bytes(49 if level < B.BAR_DARK_BELOW else 48 for level in range(256))  # b"1" / b"0"
 
 
 def state_features(proximity: list[int], ambient: list[int], frame: CameraFrame,

@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from robota_teach.sim.khepera import body as B
 
 _R = B.ROBOT_RADIUS
@@ -25,6 +27,11 @@ _RAYS_LOCAL = tuple(tuple((math.cos(a + o), math.sin(a + o), w)
                           for o, w in zip(B.IR_RAY_OFFSETS, B.IR_RAY_WEIGHTS, strict=True))
                     for a in B.IR_ANGLES)
 _INF = float("inf")
+_SPREAD = max(abs(o) for o in B.IR_RAY_OFFSETS)
+_COS_SPREAD, _SIN_SPREAD = math.cos(_SPREAD), math.sin(_SPREAD)
+_NPIX = B.CAMERA_PIXELS
+_HALF_FOV = B.CAMERA_FOV / 2.0
+_PER_RADIAN = 1.0 / B.PIXEL_ANGLE
 
 
 def ir_response(distance: float) -> float:
@@ -40,6 +47,7 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
                  noise: list[float], ni: int) -> tuple[list[int], int]:
     """Eight proximity readings 0..1023 (KiKS order), each the weighted sum of three rays."""
     reach = _IR_REACH
+    rng_ = B.IR_RANGE
     walls = x < reach or y < reach or width - x < reach or height - y < reach
     near_boxes = [b for b in boxes
                   if b[0] - reach < x < b[2] + reach and b[1] - reach < y < b[3] + reach]
@@ -51,40 +59,65 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
             v = noise[ni + k] * B.IR_NOISE_ABS
             out.append(int(v + 0.5) if v > 0.0 else 0)
         return out, ni + 8
+    shapes = bool(near_boxes or near_circles)
     for k in range(8):
-        lx, ly, _, _ = SENSOR_LOCAL[k]
+        lx, ly, fx, fy = SENSOR_LOCAL[k]
         sx = x + ch * lx - sh * ly
         sy = y + sh * lx + ch * ly
+        # Which walls can one of this sensor's rays reach within range? A ray's component
+        # towards a wall is at most the axis component plus the cone's sideways spread.
+        east = west = north = south = False
+        if walls:
+            ax = ch * fx - sh * fy
+            ay = sh * fx + ch * fy
+            abs_x = ax if ax > 0.0 else -ax
+            abs_y = ay if ay > 0.0 else -ay
+            sx_max = 1.0 if ax >= _COS_SPREAD else ax * _COS_SPREAD + abs_y * _SIN_SPREAD
+            sx_min = -1.0 if ax <= -_COS_SPREAD else ax * _COS_SPREAD - abs_y * _SIN_SPREAD
+            sy_max = 1.0 if ay >= _COS_SPREAD else ay * _COS_SPREAD + abs_x * _SIN_SPREAD
+            sy_min = -1.0 if ay <= -_COS_SPREAD else ay * _COS_SPREAD - abs_x * _SIN_SPREAD
+            east = width - sx < rng_ * sx_max + 1e-9
+            west = sx < -rng_ * sx_min + 1e-9
+            north = height - sy < rng_ * sy_max + 1e-9
+            south = sy < -rng_ * sy_min + 1e-9
         total = 0.0
-        for rx, ry, w in _RAYS_LOCAL[k]:
-            dx = ch * rx - sh * ry
-            dy = sh * rx + ch * ry
-            d = _cast(sx, sy, dx, dy, walls, width, height, near_boxes, near_circles)
-            if d < B.IR_RANGE:
-                total += w * _IR_NUM / (d * d - 2.0 * B.IR_X0 * d + B.IR_C)
+        sensor_boxes, sensor_circles = near_boxes, near_circles
+        if shapes:  # only the shapes within range of this sensor
+            sensor_boxes = [b for b in near_boxes if b[0] - rng_ < sx < b[2] + rng_
+                            and b[1] - rng_ < sy < b[3] + rng_]
+            sensor_circles = [c for c in near_circles
+                              if (c[0] - sx) ** 2 + (c[1] - sy) ** 2 < (rng_ + c[2]) ** 2]
+        if east or west or north or south or sensor_boxes or sensor_circles:
+            for rx, ry, w in _RAYS_LOCAL[k]:
+                dx = ch * rx - sh * ry
+                dy = sh * rx + ch * ry
+                d = rng_
+                if east and dx > 1e-12:
+                    t = (width - sx) / dx
+                    d = t if t < d else d
+                elif west and dx < -1e-12:
+                    t = -sx / dx
+                    d = t if t < d else d
+                if north and dy > 1e-12:
+                    t = (height - sy) / dy
+                    d = t if t < d else d
+                elif south and dy < -1e-12:
+                    t = -sy / dy
+                    d = t if t < d else d
+                if sensor_boxes or sensor_circles:
+                    d = _cast_shapes(sx, sy, dx, dy, d, sensor_boxes, sensor_circles)
+                if d < rng_:
+                    d = d if d > 0.0 else 0.0
+                    total += w * _IR_NUM / (d * d - 2.0 * B.IR_X0 * d + B.IR_C)
         v = total + noise[ni + k] * (B.IR_NOISE_ABS + B.IR_NOISE_REL * total)
         out.append(0 if v <= 0.0 else (B.IR_MAX if v >= B.IR_MAX else int(v + 0.5)))
     return out, ni + 8
 
 
-def _cast(sx: float, sy: float, dx: float, dy: float, walls: bool, width: float, height: float,
-          boxes: list[tuple[float, float, float, float]],
-          circles: list[tuple[float, float, float]]) -> float:
-    """Distance along a unit ray to the first surface, or IR_RANGE if none is closer."""
-    best = B.IR_RANGE
-    if walls:
-        if dx > 1e-12:
-            t = (width - sx) / dx
-            best = t if t < best else best
-        elif dx < -1e-12:
-            t = -sx / dx
-            best = t if t < best else best
-        if dy > 1e-12:
-            t = (height - sy) / dy
-            best = t if t < best else best
-        elif dy < -1e-12:
-            t = -sy / dy
-            best = t if t < best else best
+def _cast_shapes(sx: float, sy: float, dx: float, dy: float, best: float,
+                 boxes: list[tuple[float, float, float, float]],
+                 circles: list[tuple[float, float, float]]) -> float:
+    """Distance along a unit ray to the nearest box or circle, if nearer than ``best``."""
     for x0, y0, x1, y1 in boxes:
         t = _ray_box(sx, sy, dx, dy, x0, y0, x1, y1)
         if t < best:
@@ -101,27 +134,30 @@ def _cast(sx: float, sy: float, dx: float, dy: float, walls: bool, width: float,
             t = t if t > 0.0 else 0.0
             if t < best:
                 best = t
-    return best if best > 0.0 else 0.0
+    return best
 
 
 def _ray_box(sx: float, sy: float, dx: float, dy: float,
              x0: float, y0: float, x1: float, y1: float) -> float:
     """Slab test: distance to an axis-aligned box along a unit ray (inf if missed)."""
-    if abs(dx) > 1e-12:
-        ta = (x0 - sx) / dx
-        tb = (x1 - sx) / dx
-        tn, tf = (ta, tb) if ta < tb else (tb, ta)
+    if dx > 1e-12 or dx < -1e-12:
+        tn = (x0 - sx) / dx
+        tf = (x1 - sx) / dx
+        if tn > tf:
+            tn, tf = tf, tn
     elif x0 <= sx <= x1:
         tn, tf = -_INF, _INF
     else:
         return _INF
-    if abs(dy) > 1e-12:
+    if dy > 1e-12 or dy < -1e-12:
         ta = (y0 - sy) / dy
         tb = (y1 - sy) / dy
         if ta > tb:
             ta, tb = tb, ta
-        tn = ta if ta > tn else tn
-        tf = tb if tb < tf else tf
+        if ta > tn:
+            tn = ta
+        if tb < tf:
+            tf = tb
     elif not y0 <= sy <= y1:
         return _INF
     if tf < 0.0 or tn > tf:
@@ -137,16 +173,19 @@ def ambient(x: float, y: float, ch: float, sh: float, lamp: tuple[float, float] 
         for k in range(8):
             out.append(int(B.AMBIENT_DARK + noise[ni + k] * B.AMBIENT_NOISE + 0.5))
         return out, ni + 8
-    lx, ly = lamp
+    # The lamp in the robot frame; sensor k sits at R * f_k on the rim, facing f_k.
+    wx, wy = lamp[0] - x, lamp[1] - y
+    vx, vy = ch * wx + sh * wy, ch * wy - sh * wx
+    v2 = vx * vx + vy * vy + _R * _R
     inv_d0 = 1.0 / (B.LIGHT_D0 * B.LIGHT_D0)
+    diffuse = B.LIGHT_DIFFUSE
     for k in range(8):
-        px, py, fx, fy = SENSOR_LOCAL[k]
-        vx = lx - (x + ch * px - sh * py)
-        vy = ly - (y + sh * px + ch * py)
-        d2 = vx * vx + vy * vy
-        d = math.sqrt(d2)
-        facing = ((ch * fx - sh * fy) * vx + (sh * fx + ch * fy) * vy) / d if d > 1e-9 else 1.0
-        gain = B.LIGHT_DIFFUSE + (1.0 - B.LIGHT_DIFFUSE) * (facing if facing > 0.0 else 0.0)
+        _, _, fx, fy = SENSOR_LOCAL[k]
+        along = vx * fx + vy * fy - _R  # (lamp - sensor) . f_k
+        d2 = v2 - 2.0 * _R * (along + _R)
+        d = math.sqrt(d2) if d2 > 1e-18 else 1e-9
+        facing = along / d if along > 0.0 else 0.0
+        gain = diffuse + (1.0 - diffuse) * (facing if facing < 1.0 else 1.0)
         v = (B.AMBIENT_DARK - B.AMBIENT_SPAN * gain / (1.0 + d2 * inv_d0)
              + noise[ni + k] * B.AMBIENT_NOISE)
         out.append(0 if v <= 0.0 else int(v + 0.5))
@@ -156,42 +195,50 @@ def ambient(x: float, y: float, ch: float, sh: float, lamp: tuple[float, float] 
 class CameraFrame:
     """One K213 image: 64 grey levels 0..255, pixel 0 at the left edge (+18 degrees).
 
-    Kept as noiseless base levels plus the noise it will add, and only turned into the list of 64
-    pixels when read: while nothing is in view every base level is the background, so the darkest
-    pixel follows from the smallest noise value alone, with exactly the same result.
+    Kept as noiseless base levels plus the noise it will add, and only turned into pixels when
+    read: while nothing is in view every base level is the background, so the darkest pixel
+    follows from the smallest noise value alone, with exactly the same result. Rounding is to the
+    nearest integer, ties to even (numpy's rint and Python's round agree).
     """
 
-    __slots__ = ("_base", "_noise", "_at", "_pixels")
+    __slots__ = ("_base", "_noise", "_block", "_at", "_bytes")
 
-    def __init__(self, base: list[float] | None, noise: list[float], at: int) -> None:
+    def __init__(self, base: list[float] | None, noise: list[float], block: np.ndarray,
+                 at: int) -> None:
         self._base = base
-        self._noise = noise
+        self._noise = noise  # the same normals as ``block``, as a list for scalar reads
+        self._block = block
         self._at = at
-        self._pixels: list[int] | None = None
+        self._bytes: bytes | None = None
+
+    def pixel_bytes(self) -> bytes:
+        """The 64 pixels as bytes (one grey level each)."""
+        if self._bytes is None:
+            base = _BACKGROUND if self._base is None else np.array(self._base)
+            v = base + B.CAMERA_NOISE * self._block[self._at:self._at + _NPIX]
+            np.rint(v, out=v)
+            np.clip(v, 0.0, 255.0, out=v)
+            self._bytes = v.astype(np.uint8).tobytes()
+        return self._bytes
 
     def pixels(self) -> list[int]:
-        if self._pixels is None:
-            base = self._base or [B.GREY_BACKGROUND] * B.CAMERA_PIXELS
-            nz, at, s = self._noise, self._at, B.CAMERA_NOISE
-            self._pixels = [_grey(base[i] + s * nz[at + i]) for i in range(B.CAMERA_PIXELS)]
-        return self._pixels
+        return list(self.pixel_bytes())
 
     def darkest(self) -> int:
-        if self._base is None and self._pixels is None:
+        if self._base is None and self._bytes is None:
             at = self._at
-            return _grey(B.GREY_BACKGROUND + B.CAMERA_NOISE *
-                         min(self._noise[at:at + B.CAMERA_PIXELS]))
-        return min(self.pixels())
+            low = round(B.GREY_BACKGROUND + B.CAMERA_NOISE * min(self._noise[at:at + _NPIX]))
+            return 0 if low < 0 else (255 if low > 255 else low)
+        return min(self.pixel_bytes())
 
 
-def _grey(v: float) -> int:
-    return 0 if v <= 0.0 else (255 if v >= 255.0 else int(v + 0.5))
+_BACKGROUND = np.full(B.CAMERA_PIXELS, B.GREY_BACKGROUND)
 
 
 def camera(x: float, y: float, ch: float, sh: float,
            containers: list[tuple[float, float, tuple[int, ...]]],
            boxes: list[tuple[float, float, float, float]],
-           noise: list[float], ni: int) -> tuple[CameraFrame, int]:
+           noise: list[float], block: np.ndarray, ni: int) -> tuple[CameraFrame, int]:
     """Render the containers in view (white drums with dark bars) over a grey background."""
     seen = []
     for cx, cy, code in containers:
@@ -205,7 +252,7 @@ def camera(x: float, y: float, ch: float, sh: float,
                                                               boxes):
             seen.append((dist, bearing, half, code))
     if not seen:
-        return CameraFrame(None, noise, ni), ni + B.CAMERA_PIXELS
+        return CameraFrame(None, noise, block, ni), ni + B.CAMERA_PIXELS
     base = [B.GREY_BACKGROUND] * B.CAMERA_PIXELS
     for dist, bearing, half, code in sorted(seen, reverse=True):
         _fill(base, bearing + half, bearing - half, B.GREY_CONTAINER)
@@ -217,19 +264,26 @@ def camera(x: float, y: float, ch: float, sh: float,
             _fill(base, bearing + math.atan(u / face), bearing + math.atan(u_end / face),
                   B.GREY_BAR)
             u = u_end - B.BAR_UNIT
-    return CameraFrame(base, noise, ni), ni + B.CAMERA_PIXELS
+    return CameraFrame(base, noise, block, ni), ni + B.CAMERA_PIXELS
 
 
 def _fill(base: list[float], left: float, right: float, grey: float) -> None:
     """Paint the angular interval [right, left] (robot frame, + is left), by pixel coverage."""
-    p0 = (B.CAMERA_FOV / 2 - left) / B.PIXEL_ANGLE
-    p1 = (B.CAMERA_FOV / 2 - right) / B.PIXEL_ANGLE
-    lo = max(int(math.floor(p0)), 0)
-    hi = min(int(math.ceil(p1)), B.CAMERA_PIXELS)
-    for i in range(lo, hi):
-        cover = min(i + 1.0, p1) - max(float(i), p0)
-        if cover > 0.0:
-            base[i] += (grey - base[i]) * cover
+    p0 = (_HALF_FOV - left) * _PER_RADIAN
+    p1 = (_HALF_FOV - right) * _PER_RADIAN
+    if p1 <= 0.0 or p0 >= _NPIX or p1 <= p0:
+        return
+    i0 = int(p0) if p0 > 0.0 else 0
+    i1 = int(p1) if p1 < _NPIX else _NPIX - 1  # pixel holding the right edge
+    if i0 == i1:
+        base[i0] += (grey - base[i0]) * (min(p1, i0 + 1.0) - max(p0, float(i0)))
+        return
+    first = i0 + 1.0 - p0 if p0 > i0 else 1.0
+    base[i0] += (grey - base[i0]) * first
+    if i1 > i0 + 1:
+        base[i0 + 1:i1] = [grey] * (i1 - i0 - 1)
+    last = p1 - i1 if p1 < i1 + 1.0 else 1.0
+    base[i1] += (grey - base[i1]) * last
 
 
 def _clear(x: float, y: float, cx: float, cy: float, dist: float,

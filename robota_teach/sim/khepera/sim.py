@@ -35,14 +35,16 @@ class KheperaSim(ScaffoldMixin):
         self.tick_s = tick_s
         self._initial = spec
         self._rng: np.random.Generator | None = None
+        self._block = np.zeros(0)
+        self._noise: list[float] = []
+        self._ni = 0
         self._load(spec)
 
     # --- Gymnasium-style API ---------------------------------------------------------------
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         """Back to the initial world; all noise from now on comes from ``default_rng(seed)``."""
         self._rng = np.random.default_rng(seed)
-        self._noise: list[float] = self._rng.standard_normal(_NOISE_BLOCK).tolist()
-        self._ni = 0
+        self._new_noise_block()
         self._load(self._initial)
         self._sense()
         return self.state_vector(), {"tick": 0, "seed": seed}
@@ -234,7 +236,8 @@ class KheperaSim(ScaffoldMixin):
                               self._circles, nz, self._ni)
         amb, ni = ambient(x, y, ch, sh, self._lamp, self._lamp_on, nz, ni)
         frame: CameraFrame
-        frame, ni = camera(x, y, ch, sh, self._camera_targets, self._boxes, nz, ni)
+        frame, ni = camera(x, y, ch, sh, self._camera_targets, self._boxes, nz, self._block,
+                           ni)
         present = self._carried is not None or (
             not self._arm_up and self._object_in_grip_zone() is not None)
         resistivity = 0.0
@@ -250,9 +253,14 @@ class KheperaSim(ScaffoldMixin):
     def _reserve_noise(self) -> None:
         self._require_reset()
         if self._ni + _NOISE_RESERVE > len(self._noise):
-            assert self._rng is not None
-            self._noise = self._rng.standard_normal(_NOISE_BLOCK).tolist()
-            self._ni = 0
+            self._new_noise_block()
+
+    def _new_noise_block(self) -> None:
+        """Draw the next block of standard normals (numpy array plus a list for scalar use)."""
+        assert self._rng is not None
+        self._block = self._rng.standard_normal(_NOISE_BLOCK)
+        self._noise = self._block.tolist()
+        self._ni = 0
 
     def _require_reset(self) -> None:
         if self._rng is None:

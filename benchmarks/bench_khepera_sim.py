@@ -1,0 +1,69 @@
+"""Benchmark: Khepera simulator steps per second (target >= 20,000).
+
+Each step is one continuous primitive, i.e. 50 ms of robot time, with every sensor read (eight
+IR proximity, eight ambient, the 64-pixel camera, the gripper) and the Table 1 state vector
+computed. The baseline, measured in the same run, is a bare differential-drive kinematics step
+(pose update only, no collisions, no sensors), so the ratio says how many bare steps one full
+step costs. Prints the median of several repeats. Run: python3 benchmarks/bench_khepera_sim.py
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import statistics
+import time
+
+import numpy as np
+
+from robota_teach.sim.khepera import KheperaSim, load_world
+
+_POLICY = ("forward",) * 6 + ("turn_left", "turn_right") * 2
+
+
+def bare_kinematics(steps: int) -> float:
+    """Seconds for ``steps`` pose updates of a differential drive (the baseline)."""
+    x, y, h = 40.0, 30.0, 0.0
+    left, right, base = 0.4, 0.41, 5.3
+    start = time.perf_counter()
+    for _ in range(steps):
+        d = (left + right) / 2.0
+        dh = (right - left) / base
+        mid = h + dh / 2.0
+        x += d * math.cos(mid)
+        y += d * math.sin(mid)
+        h += dh
+    return time.perf_counter() - start
+
+
+def sim_steps(world: str, steps: int, seed: int) -> float:
+    """Seconds for ``steps`` continuous primitives of a random walk in ``world``."""
+    sim = KheperaSim(load_world(world))
+    sim.reset(seed)
+    picks = np.random.default_rng(seed).integers(len(_POLICY), size=steps).tolist()
+    actions = [_POLICY[i] for i in picks]
+    step = sim.step
+    start = time.perf_counter()
+    for action in actions:
+        step(action, True)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=20_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    n = args.steps
+    base = statistics.median(n / bare_kinematics(n) for _ in range(args.repeats))
+    print(f"baseline (bare kinematics): {base:12,.0f} steps/s")
+    for world in ("empty", "light-room", "tidy-room"):
+        rates = [n / sim_steps(world, n, seed) for seed in range(args.repeats)]
+        rate = statistics.median(rates)
+        verdict = "meets" if rate >= 20_000 else "BELOW"
+        print(f"{world:>12}: {rate:12,.0f} steps/s (median of {args.repeats}; "
+              f"{base / rate:5.1f}x a bare step; {verdict} the 20,000 target)")
+
+
+if __name__ == "__main__":
+    main()
