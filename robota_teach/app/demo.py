@@ -1,0 +1,120 @@
+"""The main job: teach every built-in experiment, execute and evaluate it, summarise.
+
+A first run teaches each lesson into a session named ``demo-<lesson>``. A second run finds
+those sessions already taught and reuses them (lessons are deterministic, so teaching again
+would only add a copy); it evaluates again and records new runs. Nothing is ever changed in
+place, so repeated runs leave a database that passes ``check``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from robota_teach.app.lessons import find_lesson, robot_module
+from robota_teach.core.errors import NotFoundError
+from robota_teach.storage.store import EventStore
+
+Progress = Callable[[str, int, int], None]
+
+
+@dataclass(frozen=True)
+class Experiment:
+    lesson: str
+    title: str
+    paper: str
+    trials: int = 0
+    seed: int = 0
+    trigger: str = "key:0"
+
+
+EXPERIMENTS = (
+    Experiment("scared-of-light", "Khepera: Scared of Light, avoid sub-task first",
+               "taught by moulding and scaffolding; executed successfully", trials=50, seed=100),
+    Experiment("scared-of-light-flat", "Khepera: Scared of Light, one behaviour",
+               "taught with no segmentation; executed successfully", trials=50, seed=200),
+    Experiment("tidy-up", "Khepera: Tidy Up (plastic to the basket)",
+               "7 steps, <= 3 scaffolds per task, <= 15 moulding steps per scaffold; "
+               "executed successfully", trials=30, seed=300),
+    Experiment("tidy-up-copper", "Khepera: Tidy Up + copper to the cupboard",
+               "new task MoveToCupDropObject and 2 negative examples; executed successfully",
+               trials=30, seed=400),
+    Experiment("robota-sequences", "Robota: eight action sequences on keys",
+               "each sequence learned after 1 to 3 trials; complete success"),
+    Experiment("robota-sentences", "Robota: proto-sentences",
+               "sentences retrieved by touch or movement, words in grammatical order"),
+)
+
+
+@dataclass
+class ExperimentResult:
+    experiment: Experiment
+    session: str
+    robot: str
+    reused: bool
+    effort: dict[str, Any]
+    evaluation: dict[str, Any]
+    run: dict[str, Any]
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"lesson": self.experiment.lesson, "title": self.experiment.title,
+                "session": self.session, "robot": self.robot, "reused": self.reused,
+                "effort": self.effort, "evaluation": self.evaluation,
+                "paper": self.experiment.paper}
+
+
+def session_name(experiment: Experiment) -> str:
+    return f"demo-{experiment.lesson}"
+
+
+def run_demo(store: EventStore, progress: Progress | None = None,
+             experiments: tuple[Experiment, ...] = EXPERIMENTS) -> list[ExperimentResult]:
+    results = []
+    for n, experiment in enumerate(experiments):
+        if progress is not None:
+            progress(experiment.title, n, len(experiments))
+        results.append(run_experiment(store, experiment, progress))
+    if progress is not None:
+        progress("done", len(experiments), len(experiments))
+    return results
+
+
+def run_experiment(store: EventStore, experiment: Experiment,
+                   progress: Progress | None = None) -> ExperimentResult:
+    header = find_lesson(experiment.lesson)
+    module = robot_module(header.robot)
+    name = session_name(experiment)
+    reused = _exists(store, name)
+    if reused:
+        effort = module.teaching_effort(store, name)
+    else:
+        report = module.run_lesson(store, header.path, name, None, progress=None)
+        effort = report.get("totals") or report.get("effort") or {}
+    if header.robot == "khepera":
+        evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
+        run = module.run(store, name, None, None, experiment.seed, 400, None)
+    else:
+        evaluation = module.evaluate(store, name)
+        run = module.run(store, name, experiment.trigger, None)
+    return ExperimentResult(experiment, name, header.robot, reused, effort, evaluation, run)
+
+
+def _exists(store: EventStore, name: str) -> bool:
+    try:
+        store.get_session(name)
+    except NotFoundError:
+        return False
+    return True
+
+
+NEXT_COMMANDS = (
+    "robota-teach sessions list",
+    "robota-teach memory show demo-tidy-up PickUpObject",
+    "robota-teach memory query demo-scared-of-light Avoid --state 'repulsive_force=800'",
+    "robota-teach drama show demo-robota-sequences",
+    "robota-teach run demo-robota-sequences --trigger key:2 --plot retrieval.png",
+    "robota-teach run demo-scared-of-light --plot path.png",
+    "robota-teach replay demo-tidy-up --verify",
+    "robota-teach check",
+)

@@ -1,0 +1,66 @@
+"""``demo``: the main job, end to end for both robots."""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+
+from robota_teach.app.demo import NEXT_COMMANDS, ExperimentResult, run_demo
+from robota_teach.cli.context import db_target, get_store
+from robota_teach.cli.framework import console, print_json
+from robota_teach.cli.teach_cmds import progress_bar
+from robota_teach.storage.database import describe
+
+
+def register(app: typer.Typer) -> None:
+    app.command("demo")(demo)
+
+
+def demo(
+    ctx: typer.Context,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+) -> None:
+    """Teach both robots every built-in experiment, run and evaluate them, and summarise.
+
+    A second run reuses the sessions the first one taught and evaluates them again.
+    """
+    store = get_store(ctx)
+    with progress_bar("demo") as progress:
+        results = run_demo(store, progress)
+    if as_json:
+        print_json([r.to_dict() for r in results])
+        return
+    console.print(summary_table(results))
+    console.print(f"\nThe sessions are in {describe(db_target(ctx))}. Next, try:")
+    for command in NEXT_COMMANDS:
+        console.print(f"  {command}")
+
+
+def summary_table(results: list[ExperimentResult]) -> Table:
+    table = Table(title="robota-teach demo: taught, measured, and what the paper reports")
+    table.add_column("experiment")
+    table.add_column("teaching effort")
+    table.add_column("success measured")
+    table.add_column("paper")
+    for r in results:
+        title = r.experiment.title + (" (reused)" if r.reused else "")
+        table.add_row(title, effort_text(r.effort), success_text(r.evaluation), r.experiment.paper)
+    return table
+
+
+def effort_text(effort: dict[str, Any]) -> str:
+    parts = [f"{v} {k.replace('_', ' ')}" for k, v in effort.items() if isinstance(v, int | float)]
+    return ", ".join(parts) if parts else "-"
+
+
+def success_text(evaluation: dict[str, Any]) -> str:
+    trials, successes = evaluation.get("trials"), evaluation.get("successes")
+    rate = evaluation.get("success_rate")
+    text = f"{successes}/{trials} ({100 * rate:.0f}%)" if rate is not None else "-"
+    if "max_delay_error_ticks" in evaluation:
+        text += f", delays within {evaluation['max_delay_error_ticks']} tick(s)"
+    if "collisions" in evaluation:
+        text += f", {evaluation['collisions']} collisions"
+    return text
