@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import importlib
 
-from robota_teach.core import retraction, session  # noqa: F401  (register their events)
+from robota_teach.core import memory_events, retraction, session  # noqa: F401  (register events)
 
 for _package in ("robota_teach.core.khepera", "robota_teach.core.robota"):
     try:

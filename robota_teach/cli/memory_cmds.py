@@ -1,0 +1,188 @@
+"""``memory``: look inside a Khepera's kNN tables, at any point of its teaching."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.table import Table
+
+from robota_teach.app import memory as memory_service
+from robota_teach.cli.context import get_store
+from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.core.errors import ValidationError
+
+memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
+
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of tables.")]
+At = Annotated[int | None, typer.Option("--at", min=0, help="As it was at this position.")]
+KOption = Annotated[int | None, typer.Option("--k", min=1, help="Override the k rule.")]
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(memory_app, name="memory")
+
+
+@memory_app.command("show")
+def show(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
+    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
+    at: At = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Show a memory table: its rows, feature weights, k and size."""
+    data = memory_service.show(get_store(ctx, create=False), session, competence, at)
+    if as_json:
+        print_json(data)
+        return
+    console.print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
+                  f"{data['size']} rows, k = {data['k']}" + (" (k rule)" if data["k_rule"] else ""))
+    console.print(weights_table(data["weights"]))
+    rows = Table("#", *data["weights"], "label", title="rows")
+    for n, row in enumerate(data["rows"]):
+        rows.add_row(str(n), *(_num(v) for v in row["features"].values()), row["label"])
+    console.print(rows)
+
+
+@memory_app.command("query")
+def query(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
+    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
+    state: Annotated[str, typer.Option("--state", help="name=value,... (others are 0).")],
+    k: KOption = None,
+    at: At = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Which action would this memory choose in a state, and why."""
+    data = memory_service.query(get_store(ctx, create=False), session, competence, state, k, at)
+    if as_json:
+        print_json(data)
+        return
+    console.print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes {data['votes']}"
+                  + (f", tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
+    if data["defaulted_to_zero"]:
+        console.print(f"features not given, taken as 0: {', '.join(data['defaulted_to_zero'])}")
+    names = list(data["weights"])
+    for level in data["levels"]:
+        table = Table("row", "label", "distance", *names,
+                      title=f"level {level['level']} (distance {level['distance']:.6g})")
+        for row in level["rows"]:
+            table.add_row(str(row["index"]), row["label"], _num(row["distance"]),
+                          *(_num(c) for c in row["contributions"]))
+        console.print(table)
+    console.print(weights_table(data["weights"]))
+
+
+@memory_app.command("diff")
+def diff(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A session (or the first of two).")],
+    other: Annotated[str | None, typer.Argument(
+        help="COMPETENCE with --from/--to; or a second SESSION [COMPETENCE].")] = None,
+    competence: Annotated[str | None, typer.Argument(help="Competence, for two sessions.")] = None,
+    from_position: Annotated[int | None, typer.Option("--from", min=0)] = None,
+    to_position: Annotated[int | None, typer.Option("--to", min=0)] = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """What changed: rows added and removed, weights, k, predictions flipped on a probe set.
+
+    Forms: `memory diff SESSION COMPETENCE --from POS --to POS`, or
+    `memory diff SESSION_A SESSION_B [COMPETENCE]`.
+    """
+    store = get_store(ctx, create=False)
+    if from_position is not None or to_position is not None:
+        if other is None or competence is not None or None in (from_position, to_position):
+            raise ValidationError("use: memory diff SESSION COMPETENCE --from POS --to POS")
+        assert from_position is not None and to_position is not None
+        data = memory_service.diff_positions(store, session, other, from_position, to_position)
+        diffs = {other: data}
+    else:
+        if other is None:
+            raise ValidationError("give a second session, or a competence with --from and --to")
+        data = memory_service.diff_sessions(store, session, other, competence)
+        diffs = data["competences"]
+    if as_json:
+        print_json(data)
+        return
+    for name, d in diffs.items():
+        render_diff(name, d)
+
+
+@memory_app.command("export")
+def export(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
+    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="C4.5 data file to write.")],
+    fmt: Annotated[str, typer.Option("--format", help="Only c45.")] = "c45",
+) -> None:
+    """Export a table as C4.5 data, with its feature names in a .names file beside it."""
+    _c45_only(fmt)
+    data = memory_service.export_c45(get_store(ctx, create=False), session, competence, output)
+    console.print(f"Wrote {data['rows']} rows to {data['data']} and names to {data['names']}.")
+
+
+@memory_app.command("import")
+def import_(
+    ctx: typer.Context,
+    file: Annotated[Path, typer.Argument(help="C4.5 data (features..., class per line).")],
+    session: Annotated[str, typer.Option("--session", help="Session (created if missing).")],
+    competence: Annotated[str, typer.Option("--competence", help="Table label.")],
+    fmt: Annotated[str, typer.Option("--format", help="Only c45.")] = "c45",
+) -> None:
+    """Import a C4.5 table (a .names file beside it names the features) as events."""
+    _c45_only(fmt)
+    data = memory_service.import_c45(get_store(ctx), file, session, competence)
+    console.print(f"Imported {data['rows']} rows into {competence!r} of session {session!r}.")
+
+
+@memory_app.command("classify")
+def classify(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A session.")],
+    competence: Annotated[str, typer.Argument(help="A table label.")],
+    input_file: Annotated[Path, typer.Option("--input", help="C4.5 rows to classify.")],
+    k: KOption = None,
+) -> None:
+    """Print one predicted label per input line, in order."""
+    labels = memory_service.classify(get_store(ctx, create=False), session, competence,
+                                     input_file, k)
+    typer.echo("\n".join(labels))
+
+
+def weights_table(weights: dict[str, float]) -> Table:
+    table = Table("feature", "information gain", title="weights")
+    for name, w in weights.items():
+        table.add_row(name, f"{w:.6f}")
+    return table
+
+
+def render_diff(name: str, d: dict[str, Any]) -> None:
+    if memory_service.is_empty_diff(d):
+        console.print(f"[bold]{name}[/bold]: no difference ({d['size']['from']} rows)")
+        return
+    console.print(f"[bold]{name}[/bold]: {d['size']['from']} -> {d['size']['to']} rows, "
+                  f"{len(d['rows_added'])} added, {len(d['rows_removed'])} removed")
+    for key, sign in (("rows_added", "+"), ("rows_removed", "-")):
+        for row in d[key]:
+            console.print(f"  {sign} {row['label']}: " + ", ".join(
+                f"{k}={_num(v)}" for k, v in row["features"].items()))
+    for feature, change in d["weights_changed"].items():
+        console.print(f"  weight {feature}: {change['from']:.6f} -> {change['to']:.6f}")
+    if d["k_changed"]:
+        console.print(f"  k: {d['k_changed']['from']} -> {d['k_changed']['to']}")
+    for flip in d["predictions_flipped"]:
+        console.print(f"  prediction {flip['from']} -> {flip['to']} at " + ", ".join(
+            f"{k}={_num(v)}" for k, v in flip["state"].items()))
+
+
+def _c45_only(fmt: str) -> None:
+    if fmt != "c45":
+        raise ValidationError(f"unknown format {fmt!r}; only c45 is supported")
+
+
+def _num(value: float) -> str:
+    return f"{value:.6g}"
