@@ -15,6 +15,7 @@ from robota_teach.core.errors import ValidationError
 
 memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
 
+SHOW_ROWS = 20
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of tables.")]
 At = Annotated[int | None, typer.Option("--at", min=0, help="As it was at this position.")]
 KOption = Annotated[int | None, typer.Option("--k", min=1, help="Override the k rule.")]
@@ -40,9 +41,12 @@ def show(
     console.print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
                   f"{data['size']} rows, k = {data['k']}" + (" (k rule)" if data["k_rule"] else ""))
     console.print(weights_table(data["weights"]))
-    rows = Table("#", *data["weights"], "label", title="rows")
-    for n, row in enumerate(data["rows"]):
-        rows.add_row(str(n), *(_num(v) for v in row["features"].values()), row["label"])
+    shown = data["rows"][:SHOW_ROWS]
+    rows = Table("#", "label", *data["weights"], title="rows"
+                 + (f" (first {SHOW_ROWS} of {data['size']}; --json for all)"
+                    if data["size"] > SHOW_ROWS else ""))
+    for n, row in enumerate(shown):
+        rows.add_row(str(n), row["label"], *(_num(v) for v in row["features"].values()))
     console.print(rows)
 
 
@@ -65,15 +69,24 @@ def query(
                   + (f", tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
     if data["defaulted_to_zero"]:
         console.print(f"features not given, taken as 0: {', '.join(data['defaulted_to_zero'])}")
-    names = list(data["weights"])
     for level in data["levels"]:
-        table = Table("row", "label", "distance", *names,
-                      title=f"level {level['level']} (distance {level['distance']:.6g})")
-        for row in level["rows"]:
-            table.add_row(str(row["index"]), row["label"], _num(row["distance"]),
-                          *(_num(c) for c in row["contributions"]))
-        console.print(table)
+        console.print(level_table(level, data["state"], data["weights"]))
     console.print(weights_table(data["weights"]))
+
+
+def level_table(level: dict[str, Any], state: dict[str, float],
+                weights: dict[str, float]) -> Table:
+    """One distance level: per feature, the query value and each row's value (contribution)."""
+    rows = level["rows"][:4]
+    table = Table("feature", "weight", "query",
+                  *(f"row {r['index']}: {r['label']}" for r in rows),
+                  title=f"level {level['level']}: distance {level['distance']:.6g}"
+                  + (f" ({len(level['rows'])} rows, first 4 shown)" if len(level["rows"]) > 4
+                     else ""))
+    for i, (name, value) in enumerate(state.items()):
+        cells = [f"{_num(r['features'][i])} ({_num(r['contributions'][i])})" for r in rows]
+        table.add_row(name, _num(weights[name]), _num(value), *cells)
+    return table
 
 
 @memory_app.command("diff")
