@@ -11,6 +11,11 @@ network, so feeding them back would count the network's own activity twice.
 The simulator runs the very same :class:`NetworkDriver` while it records, so the weights
 folded from the store are byte-identical to the ones the doll had (tested).
 
+While teaching, only the fixed (predefined) connections fire: the doll mirrors the demonstrator
+but does not replay what it learned, so a new input does not set off the episode it was just
+associated with in the middle of a demonstration. Retrieval (``run``, the lesson's checks,
+``evaluate``) is done with learning off and recall on.
+
 Gaps between inputs are run with the network's fast idle path, which is exactly that many
 input-free ticks (and reports any firings on the way), so the calls made do not depend on how
 the session was split into commands. The state object is updated in place (the numpy
@@ -48,12 +53,13 @@ class NetworkDriver:
     net: Any
     clock: int = 0  # the next tick the network will compute
     learn: bool = True
+    recall: bool = False  # learned connections fire (retrieval); fixed ones always do
 
     def settle(self, until: int, record: Recorder = _ignore) -> None:
         """Run the network without input up to (not including) tick ``until``."""
         if until <= self.clock:
             return
-        for offset, fired in network.advance(self.net, until - self.clock):
+        for offset, fired in network.advance(self.net, until - self.clock, self.recall):
             record(self.clock + offset, fired, [])
         self.clock = until
 
@@ -62,7 +68,7 @@ class NetworkDriver:
         if tick < self.clock:
             raise ValueError(f"input at tick {tick} but the network is at tick {self.clock}")
         self.settle(tick, record)
-        fired = network.tick(self.net, inputs, self.learn)
+        fired = network.tick(self.net, inputs, self.learn, self.recall)
         record(tick, fired, list(inputs))
         self.clock = tick + 1
         return fired

@@ -26,17 +26,17 @@ def build(keys: int, settings: dict[str, Any]) -> Drama:
     return net
 
 
-def tick(net: Drama, inputs: list[str], learn: bool) -> list[str]:
-    fired = net.tick([net.index(u) for u in inputs], learn=learn)
+def tick(net: Drama, inputs: list[str], learn: bool, recall: bool) -> list[str]:
+    fired = net.tick([net.index(u) for u in inputs], learn=learn, recall=recall)
     return [net.units[i] for i in fired]
 
 
-def advance(net: Drama, ticks: int) -> list[tuple[int, list[str]]]:
+def advance(net: Drama, ticks: int, recall: bool) -> list[tuple[int, list[str]]]:
     """Run ``ticks`` input-free ticks (the fast idle path); the firings grouped by tick, as
     offsets from the first of those ticks."""
     start = net.clock
     grouped: dict[int, list[str]] = {}
-    for when, unit in net.advance_idle(ticks):
+    for when, unit in net.advance_idle(ticks, recall=recall):
         grouped.setdefault(when - start, []).append(net.units[unit])
     return sorted(grouped.items())
 

@@ -94,7 +94,7 @@ class RobotaWorld:
     ) -> RobotaWorld:
         """A doll performing with a trained network (learning off), for a recorded run."""
         world = cls(started)
-        world.fold.driver = fold.NetworkDriver(net, learn=False)
+        world.fold.driver = fold.NetworkDriver(net, learn=False, recall=True)
         world.body.slots = dict(slots)
         kind, _, posture = trigger.partition(":")
         if kind == "tilt" and posture == world.body.posture:  # lie it down first, unrecorded
@@ -112,7 +112,10 @@ class RobotaWorld:
         """Apply one act/edit at ``tick`` (default: now; never before now); returns its tick."""
         at = self.clock if tick is None else max(tick, self.clock)
         self.advance(at)
-        self._emit(at, event)
+        if isinstance(event, (*EDITS, *BOOKKEEPING)):  # take no time: recorded at once
+            self.log.append(NewEvent(event, at))
+        else:
+            self._emit(at, event)
         if isinstance(event, EDITS):
             fold.apply_event(self.fold, event, at)
         elif isinstance(event, TicksWaited):
