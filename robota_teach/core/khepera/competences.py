@@ -84,7 +84,8 @@ class Effort:
 
 @dataclass
 class Competence:
-    """A learned competence. A sequence keeps ``steps``; a task or behaviour a memory table.
+    """A learned competence. A sequence keeps ``steps`` (action names); a task or behaviour a
+    memory table.
 
     ``uses`` is every action label it was taught with (to refuse cycles); ``negatives`` keeps
     (rejected, corrected) pairs of its negative examples; ``goals`` counts goal records.
@@ -92,7 +93,7 @@ class Competence:
 
     label: str
     level: str
-    steps: tuple[tuple[str, bool], ...] = ()
+    steps: tuple[str, ...] = ()
     rows: int = 0
     goals: int = 0
     negatives: list[tuple[str, str]] = field(default_factory=list)
@@ -102,7 +103,7 @@ class Competence:
         return {
             "label": self.label,
             "level": self.level,
-            "steps": [list(s) for s in self.steps],
+            "steps": list(self.steps),
             "rows": self.rows,
             "goals": self.goals,
             "negatives": [list(n) for n in self.negatives],

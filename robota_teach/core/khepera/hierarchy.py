@@ -47,7 +47,7 @@ class Hierarchy:
         self.active_level: str | None = None
         self.top: str | None = None
         self.events_applied = 0
-        self._pending_steps: list[tuple[str, bool]] = []
+        self._pending_steps: list[str] = []
         self._pending_scaffolds = 0
 
     # ----------------------------------------------------------------- queries
@@ -61,6 +61,10 @@ class Hierarchy:
 
     def level_of(self, label: str) -> str:
         return self.competences[label].level
+
+    def level_of_action(self, action: str) -> str:
+        """``primitive`` for a primitive, else the competence's level."""
+        return "primitive" if action in PRIMITIVES else self.competences[action].level
 
     def table(self, label: str) -> MemoryTable:
         return self.tables[label]
@@ -119,7 +123,7 @@ class Hierarchy:
                 raise ValidationError(f"sequence {label!r} has no actions: mould some first")
             comp = comp or Competence(label, level)
             comp.steps = tuple(self._pending_steps)
-            comp.uses = {a for a, _ in comp.steps if a not in PRIMITIVES}
+            comp.uses = {a for a in comp.steps if a not in PRIMITIVES}
             self.competences[label] = comp
         elif comp is None:
             raise ValidationError(f"{level} {label!r} has no examples: mould some first")
@@ -133,7 +137,7 @@ class Hierarchy:
         self._check_action(label, ev.action)
         self.effort[label].moulding_steps += 1
         if self.active_level == "sequence":
-            self._pending_steps.append((ev.action, bool(ev.continuous)))
+            self._pending_steps.append(ev.action)
             return
         self._add_row(label, ev.state, ev.action)
 

@@ -12,6 +12,7 @@ The simulator is duck-typed: it needs ``state_vector()`` and
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -19,7 +20,7 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.competences import GOAL_LABEL, PRIMITIVES
 from robota_teach.core.khepera.hierarchy import Hierarchy
 
-TASK_STEP_CAP = 400
+TASK_STEP_CAP = 150
 """Most primitives one task invocation may run before it is stopped and reported as capped."""
 
 STALL_LIMIT = 50
@@ -73,8 +74,10 @@ class Executor:
         max_steps: int,
         continuous: bool = False,
         task_step_cap: int = TASK_STEP_CAP,
+        should_stop: Callable[[], bool] | None = None,
     ) -> None:
         self.hierarchy = hierarchy
+        self.should_stop = should_stop
         self.sim = sim
         self.max_steps = max_steps
         self.continuous = continuous
@@ -107,8 +110,8 @@ class Executor:
             return
         comp = self.hierarchy.competences[action]
         if comp.level == "sequence":
-            for sub, sub_continuous in comp.steps:
-                self._do(sub, chain + (action,), sub_continuous or continuous)
+            for sub in comp.steps:
+                self._do(sub, chain + (action,), continuous)
         elif comp.level == "task":
             self._task(action, chain + (action,))
         else:
@@ -130,14 +133,32 @@ class Executor:
             if len(self.trace.steps) - start >= self.task_step_cap:
                 self.trace.capped_tasks += 1
                 return
-            self._do(choice, chain, self.continuous)
+            if self._select(label, choice, chain) == GOAL_LABEL:
+                return
 
     def _behaviour(self, label: str, chain: tuple[str, ...]) -> None:
         while True:
             choice = self._choose(label)
             if choice == GOAL_LABEL:  # a behaviour has no goals; only reachable via bad data
                 raise _Stop("stalled")
-            self._do(choice, chain, self.continuous)
+            self._select(label, choice, chain)
+
+    def _select(self, label: str, choice: str, chain: tuple[str, ...]) -> str:
+        """Run ``choice``; if it is a task already at its goal, run the next choice instead.
+
+        A task that ends without moving has nothing to offer in this state, so the parent
+        takes its nearest differing record (see ``alternative``). Returns what was run.
+        """
+        before = len(self.trace.steps)
+        self._do(choice, chain, self.continuous)
+        if len(self.trace.steps) > before or self.hierarchy.level_of_action(choice) != "task":
+            return choice
+        state = [float(v) for v in self.sim.state_vector()]
+        alt = alternative(self.hierarchy, label, state, {choice})
+        if alt is None or alt == GOAL_LABEL:
+            return GOAL_LABEL if alt == GOAL_LABEL else choice
+        self._do(alt, chain, self.continuous)
+        return alt
 
     def _primitive(self, primitive: str, chain: tuple[str, ...], continuous: bool) -> None:
         if len(self.trace.steps) >= self.max_steps:
@@ -146,6 +167,28 @@ class Executor:
         _, info = self.sim.step(primitive, continuous=continuous)
         self.trace.steps.append(TraceStep(state, chain, bool(info.get("collided", False))))
         self._idle_selections = 0
+        if self.should_stop is not None and self.should_stop():
+            raise _Stop("satisfied")
+
+
+def alternative(
+    hierarchy: Hierarchy, label: str, state: list[float], excluded: set[str], max_k: int = 12
+) -> str | None:
+    """The label of the nearest distance level of ``label``'s table holding a label outside
+    ``excluded``: the majority of such labels at that level (ties: the lowest row index)."""
+    table = hierarchy.tables[label]
+    levels: dict[int, list[tuple[int, str]]] = {}
+    for n in table.neighbours(state, k=min(max_k, len(table))):
+        if n.label not in excluded:
+            levels.setdefault(n.level, []).append((n.index, n.label))
+    if not levels:
+        return None
+    rows = levels[min(levels)]
+    counts: dict[str, int] = {}
+    for _, name in rows:
+        counts[name] = counts.get(name, 0) + 1
+    best = max(counts.values())
+    return next(name for _, name in sorted(rows) if counts[name] == best)
 
 
 def execute(
@@ -155,6 +198,7 @@ def execute(
     max_steps: int,
     continuous: bool = False,
     task_step_cap: int = TASK_STEP_CAP,
+    should_stop: Callable[[], bool] | None = None,
 ) -> Trace:
     """Run ``action`` on ``sim`` and return the trace (see ``Executor.run``)."""
-    return Executor(hierarchy, sim, max_steps, continuous, task_step_cap).run(action)
+    return Executor(hierarchy, sim, max_steps, continuous, task_step_cap, should_stop).run(action)

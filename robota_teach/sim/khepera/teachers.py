@@ -165,8 +165,8 @@ def nearest_thing(spec: WorldSpec, x: float, y: float) -> tuple[float, float]:
 
 
 # ---------------------------------------------------------------- Scared of Light
-BLOCKED_CM = 3.0  # free way ahead (in the direction of motion) below this: avoid
-CLEAR_CM = 6.0  # ... above this again: the way is clear
+BLOCKED_CM = 4.0  # free way ahead (in the direction of motion) below this: avoid
+CLEAR_CM = 7.0  # ... above this again: the way is clear
 
 
 def clearance(spec: WorldSpec, pose: Any, backwards: bool = False, reach: float = 10.0) -> float:
@@ -208,7 +208,7 @@ def way_clearance(sim: KheperaSim, pose: Any = None) -> float:
 def blocked_pose(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float, float]:
     """A pose near something whose Scared-of-Light way is blocked (a situation to teach)."""
     for _ in range(50):
-        x, y, _ = random_pose(sim, rng, 0.3, BLOCKED_CM)
+        x, y, _ = random_pose(sim, rng, 0.02, BLOCKED_CM)
         headings = [h for h in np.linspace(-math.pi, math.pi, 36, endpoint=False)
                     if way_clearance(sim, Pose(x, y, float(h))) < BLOCKED_CM]
         if headings:

@@ -1,0 +1,143 @@
+"""Application functions for Khepera sessions: create, teach step by step, lessons, run, evaluate.
+
+Each command reads the session's events, rebuilds the world and the hierarchy from them (see
+``khepera_world.TeachingSession``), carries out its acts, and appends every new event in ONE
+``store.append`` with the expected version, after all validation and simulation succeeded.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from robota_teach.app.khepera_eval import evaluate_session, run_session
+from robota_teach.app.khepera_lessons import teach_lesson
+from robota_teach.app.khepera_world import TeachingSession
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.events import LEVELS
+from robota_teach.sim.khepera import load_world
+from robota_teach.storage.store import EventStore, SessionInfo
+
+DEFAULT_WORLD = "arena"
+Progress = Callable[[str, int, int], None]
+
+SCAFFOLD_ALIASES = {
+    "object-place": "object_placed",
+    "object-remove": "object_removed",
+    "lamp": "lamp_switched",
+    "robot-move": "robot_moved",
+    "container-place": "container_placed",
+    "container-remove": "container_removed",
+}
+
+
+def world_settings(world: str | None) -> dict[str, Any]:
+    """Session settings for a world given by built-in name or file (default: DEFAULT_WORLD)."""
+    name = world or DEFAULT_WORLD
+    spec = load_world(name)
+    return {"world": spec.to_dict(), "world_name": Path(name).stem}
+
+
+def new_session(store: EventStore, name: str, seed: int, world: str | None) -> SessionInfo:
+    """Create a Khepera teaching session in ``world``; its SessionStarted records the world."""
+    return store.create_session(name, "khepera", seed, settings=world_settings(world))
+
+
+def open_session(store: EventStore, session: str) -> TeachingSession:
+    info = store.get_session(session)
+    if info.robot != "khepera":
+        raise ValidationError(f"session {session!r} is a {info.robot} session; this command "
+                              "teaches a khepera")
+    if info.kind != "teaching":
+        raise ValidationError(f"session {session!r} is a recorded {info.kind}, not a teaching "
+                              "session")
+    return TeachingSession(store.read_stream(session))
+
+
+def _commit(store: EventStore, teaching: TeachingSession) -> dict[str, Any]:
+    store.append(teaching.name, teaching.new_events, expected_version=teaching.version)
+    h = teaching.hierarchy
+    return {
+        "session": teaching.name,
+        "events": len(teaching.new_events),
+        "learning": h.active,
+        "level": h.active_level,
+        "state": list(teaching.world.state),
+        "tick": int(teaching.sim.tick),
+    }
+
+
+def mould(store: EventStore, session: str, action: str, times: int = 1,
+          continuous: bool = False) -> dict[str, Any]:
+    """Mould ``action`` ``times`` times (intermediate mode when not learning)."""
+    if times < 1:
+        raise ValidationError("--times must be 1 or more")
+    teaching = open_session(store, session)
+    for _ in range(times):
+        teaching.mould(action, continuous)
+    return _commit(store, teaching)
+
+
+def learn_start(store: EventStore, session: str, level: str, label: str) -> dict[str, Any]:
+    if level not in LEVELS:
+        raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
+    teaching = open_session(store, session)
+    teaching.start(level, label)
+    return _commit(store, teaching)
+
+
+def learn_stop(store: EventStore, session: str) -> dict[str, Any]:
+    teaching = open_session(store, session)
+    teaching.stop()
+    return _commit(store, teaching)
+
+
+def goal(store: EventStore, session: str) -> dict[str, Any]:
+    teaching = open_session(store, session)
+    teaching.goal()
+    return _commit(store, teaching)
+
+
+def negative(store: EventStore, session: str, rejected: str, action: str,
+             continuous: bool = False) -> dict[str, Any]:
+    teaching = open_session(store, session)
+    teaching.negative(rejected, action, continuous)
+    return _commit(store, teaching)
+
+
+def scaffold(store: EventStore, session: str, change: str, details: dict[str, Any]
+             ) -> dict[str, Any]:
+    """Change the environment; ``change`` is a CLI name (object-place, lamp, ...)."""
+    kind = SCAFFOLD_ALIASES.get(change, change)
+    if kind not in SCAFFOLD_ALIASES.values():
+        raise ValidationError(f"unknown scaffold {change!r}; expected one of "
+                              f"{', '.join(SCAFFOLD_ALIASES)}")
+    teaching = open_session(store, session)
+    teaching.scaffold(kind, **details)
+    return _commit(store, teaching)
+
+
+def show(store: EventStore, session: str) -> dict[str, Any]:
+    """The hierarchy and world of a session, rebuilt from its events."""
+    teaching = open_session(store, session)
+    return {"session": session, **teaching.hierarchy.summary(),
+            "state": list(teaching.world.state), "tick": int(teaching.sim.tick)}
+
+
+def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: int | None,
+               progress: Progress | None = None) -> dict[str, Any]:
+    """Teach a lesson file with its scripted teachers; returns the teaching effort."""
+    return teach_lesson(store, Path(lesson_path), session, seed, progress)
+
+
+def run(store: EventStore, session: str, competence: str | None, world: str | None, seed: int,
+        steps: int, plot: Path | None) -> dict[str, Any]:
+    """Execute a learned competence in a fresh world; the run is recorded as its own stream."""
+    return run_session(store, session, competence, world, seed, steps, plot)
+
+
+def evaluate(store: EventStore, session: str, competence: str | None, trials: int, seed: int
+             ) -> dict[str, Any]:
+    """Success rate of a competence over ``trials`` randomised worlds (see docs)."""
+    return evaluate_session(store, session, competence, trials, seed)
