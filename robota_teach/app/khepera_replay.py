@@ -1,0 +1,58 @@
+"""Regenerating a Khepera session: its teaching commands, re-executed in a fresh simulator.
+
+The commands are read from the stored events (start and stop learning, each moulded action, each
+goal mark, negative example, scaffold change and intermediate-mode execution); the states,
+executed primitives and ticks are what the fresh simulator produces for them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from robota_teach.app.khepera_world import TeachingSession
+from robota_teach.core.events import NewEvent, StoredEvent
+from robota_teach.core.khepera.events import (
+    CompetenceExecuted,
+    GoalMarked,
+    LearningStarted,
+    LearningStopped,
+    NegativeExampleMarked,
+    PrimitiveMoulded,
+    ScaffoldChanged,
+)
+
+Progress = Callable[[str, int, int], None]
+
+
+def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None) -> list[NewEvent]:
+    session = TeachingSession(stored[:1])
+    regenerated = [NewEvent(stored[0].event, stored[0].tick)]
+    for n, item in enumerate(stored[1:], start=2):
+        before = len(session.new_events)
+        _reissue(session, item)
+        produced = session.new_events[before:]
+        regenerated.extend(produced if produced else [NewEvent(item.event, item.tick)])
+        if progress is not None and n % 200 == 0:
+            progress("replaying", n, len(stored))
+    return regenerated
+
+
+def _reissue(session: TeachingSession, item: StoredEvent) -> None:
+    """Issue the command that produced ``item``; events that are not commands pass through."""
+    ev = item.event
+    if isinstance(ev, LearningStarted):
+        session.start(ev.level, ev.label)
+    elif isinstance(ev, LearningStopped):
+        session.stop()
+    elif isinstance(ev, PrimitiveMoulded):
+        session.mould(ev.action, ev.continuous)
+    elif isinstance(ev, GoalMarked):
+        session.goal()
+    elif isinstance(ev, NegativeExampleMarked):
+        session.negative(ev.rejected, ev.action, ev.continuous)
+    elif isinstance(ev, ScaffoldChanged):
+        session.scaffold(ev.change, **dict(ev.details))
+    elif isinstance(ev, CompetenceExecuted):
+        session.execute(ev.action, ev.continuous)
+    else:
+        session.hierarchy.apply(item)  # bookkeeping and imports: not commands
