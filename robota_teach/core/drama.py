@@ -31,6 +31,7 @@ from __future__ import annotations
 import copy as _copy
 import hashlib
 import math
+from bisect import bisect_left
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -39,12 +40,14 @@ import numpy.typing as npt
 
 from robota_teach.core import drama_io
 from robota_teach.core.drama_learning import Slots, associate
-from robota_teach.core.drama_params import Connection, DramaParams, modality
+from robota_teach.core.drama_params import Connection, DramaParams, check_units, modality
+from robota_teach.core.drama_schedule import Schedule, cue_schedule
 from robota_teach.core.errors import NotFoundError, ValidationError
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
-Schedule = dict[int, tuple[int, ...]]  # age of the source -> targets that fire at that age
+
+
 
 __all__ = ["Connection", "Drama", "DramaParams", "modality"]
 
@@ -54,16 +57,14 @@ class Drama:
 
     def __init__(self, units: Sequence[str], params: DramaParams | None = None) -> None:
         self.params = params if params is not None else DramaParams()
-        self.units: tuple[str, ...] = _check_units(units)
+        self.units: tuple[str, ...] = check_units(units)
         self._index = {name: k for k, name in enumerate(self.units)}
         self._modalities = tuple(sorted({modality(u) for u in self.units}))
         mod_pos = {m: k for k, m in enumerate(self._modalities)}
         self._mod = np.array([mod_pos[modality(u)] for u in self.units], dtype=np.intp)
         n = len(self.units)
-        self._tp: FloatArray = np.zeros((n, n))
-        self._cf: FloatArray = np.zeros((n, n))
-        self._tp_alt: FloatArray = np.zeros((n, n))
-        self._cf_alt: FloatArray = np.zeros((n, n))
+        self._slots: FloatArray = np.zeros((4, n, n))  # tp, cf, tp_alt, cf_alt (Slots order)
+        self._tp, self._cf, self._tp_alt, self._cf_alt = self._slots
         self._fixed = np.zeros((n, n), dtype=bool)
         self._blocked = np.zeros((len(self._modalities),) * 2, dtype=bool)
         self._reset_diagonal()
@@ -118,11 +119,9 @@ class Drama:
         now = self.clock
         new = sorted({self._unit(i) for i in inputs})
         self._prune(now)
-        for i in new:
-            self._input_tick[i] = now
+        _stamp(self._input_tick, new, now)
         excited = self._excite(now, recall)
-        for i in excited:
-            self._excite_tick[i] = now
+        _stamp(self._excite_tick, sorted(excited), now)
         if learn and new:
             self._associate(now, new)
         self.clock = now + 1
@@ -192,9 +191,15 @@ class Drama:
         return sorted(k for k in both if self.activation(k) > 0.0)
 
     def _prune(self, now: int) -> None:
+        """Drop expired units. The traces are kept in firing order (see ``_stamp``), so only
+        the expired front of each is visited: O(expired), not O(active)."""
+        oldest = now - self._mem
         for trace in (self._input_tick, self._excite_tick):
-            for k in [k for k, t in trace.items() if now - t > self._mem]:
-                del trace[k]
+            while trace:
+                unit = next(iter(trace))
+                if trace[unit] >= oldest:
+                    break
+                del trace[unit]
 
     def _excite(self, now: int, recall: bool) -> set[int]:
         out: set[int] = set()
@@ -203,10 +208,10 @@ class Drama:
                 wiring = self._fixed_out.get(u)
                 if wiring:
                     last = max(self._input_tick.get(u, -1), self._excite_tick.get(u, -1))
-                    out.update(wiring.get(now - last, ()))
+                    out.update(wiring.fire.get(now - last, ()))
         if recall:
             for c, t in self._input_tick.items():
-                for i in self._schedule(c).get(now - t, ()):
+                for i in self._schedule(c).fire.get(now - t, ()):
                     if self._wins(c, i):
                         out.add(i)
         return out
@@ -215,9 +220,9 @@ class Drama:
         """Eq. 4, second condition: cf beats max(cf from active cues into target) / T."""
         if len(self._input_tick) == 1:
             return True
-        cues = np.fromiter(self._input_tick, dtype=np.intp)
-        col = np.where(self._fixed[cues, target], 0.0, self._cf[cues, target])
-        return bool(self._cf[cue, target] > col.max() / self.params.T)
+        cf, fixed = self._cf, self._fixed
+        best = max(float(cf[k, target]) for k in self._input_tick if not fixed[k, target])
+        return float(cf[cue, target]) > best / self.params.T
 
     def _schedule(self, cue: int) -> Schedule:
         sched = self._sched.get(cue)
@@ -226,22 +231,8 @@ class Drama:
         return sched
 
     def _build_schedule(self, cue: int) -> Schedule:
-        """When (at which age of the cue) each winning learned target of ``cue`` fires.
-
-        Signed delays s = log(tp)/log(decay): s > 0 forward (target followed the cue), s < 0
-        backward (target preceded it). If any winner is backward, the cue recalls its whole
-        episode from the oldest element, one tick after the cue: offset = s - min(s) + 1.
-        Otherwise targets fire when the cue's age equals s (eq. 4 read literally).
-        """
-        row = self._cf[cue]
-        idx = np.flatnonzero((row > 0) & ~self._fixed[cue])
-        if idx.size == 0:
-            return {}
-        cf = row[idx]
-        win = idx[cf > cf.max() / self.params.T]
-        s = np.log(self._tp[cue, win]) / self._log_decay
-        offsets = s - s.min() + 1.0 if s.min() < 0 else s
-        return _group_by_tick(win, offsets, self.params.e, self._mem)
+        return cue_schedule(self._tp[cue], self._cf[cue], self._fixed[cue], self.params,
+                            self._log_decay, self._mem)
 
     def _next_firing(self, recall: bool) -> int | None:
         """The earliest tick >= clock at which some connection could fire, if any."""
@@ -254,9 +245,10 @@ class Drama:
         if recall:
             sources += [(t, self._schedule(c)) for c, t in self._input_tick.items()]
         for last, sched in sources:
-            for age in sched:
-                when = last + age
-                if when >= self.clock and (best is None or when < best):
+            k = bisect_left(sched.ages, self.clock - last)
+            if k < len(sched.ages):
+                when = last + sched.ages[k]
+                if best is None or when < best:
                     best = when
         return best
 
@@ -265,28 +257,31 @@ class Drama:
         """Eq. 1-2 for every pair (new input, input-traced unit), in both directions."""
         fresh = set(new)
         traced = sorted(self._input_tick)
+        src: list[int] = []
+        dst: list[int] = []
+        ages: list[int] = []
         for i in new:
             partners = [j for j in traced if j != i and (j not in fresh or j > i)]
-            if not partners:
-                continue
-            js = np.array(partners, dtype=np.intp)
-            ages = np.array([now - self._input_tick[j] for j in partners], dtype=np.intp)
-            ratio = self._pow[ages]  # y_j / y_i with y_i = 1: the forward sample j -> i
-            self._learn(js, np.full(js.size, i, dtype=np.intp), ratio)
-            self._learn(np.full(js.size, i, dtype=np.intp), js, 1.0 / ratio)
-            for k in (i, *partners):
-                self._sched.pop(k, None)
+            src += partners
+            dst += [i] * len(partners)
+            ages += [now - self._input_tick[j] for j in partners]
+        if not src:
+            return
+        ratio = self._pow[np.array(ages, dtype=np.intp)]  # y_j / y_i, y_i = 1: sample j -> i
+        js, is_ = np.array(src, dtype=np.intp), np.array(dst, dtype=np.intp)
+        self._learn(np.concatenate((js, is_)), np.concatenate((is_, js)),
+                    np.concatenate((ratio, 1.0 / ratio)))
+        for k in fresh.union(src):
+            self._sched.pop(k, None)
 
     def _learn(self, src: IntArray, dst: IntArray, sample: FloatArray) -> None:
-        ok = ~self._fixed[src, dst] & ~self._blocked[self._mod[src], self._mod[dst]]
-        src, dst, sample = src[ok], dst[ok], sample[ok]
-        if src.size == 0:
-            return
-        mats = self._slot_matrices()
-        old = Slots(*(m[src, dst] for m in mats))
-        new = associate(old, sample, self.params, self._log_decay)
-        for m, values in zip(mats, new, strict=True):
-            m[src, dst] = values
+        ok = ~(self._fixed[src, dst] | self._blocked[self._mod[src], self._mod[dst]])
+        if not ok.all():
+            src, dst, sample = src[ok], dst[ok], sample[ok]
+        if src.size:
+            slots = self._slots
+            slots[:, src, dst] = associate(slots[:, src, dst], sample, self.params,
+                                           self._log_decay)
 
     def _slot_matrices(self) -> Slots:
         """The four per-connection matrices (views, not copies)."""
@@ -361,7 +356,8 @@ class Drama:
 
     def _derived_changed(self) -> None:
         self._sched.clear()
-        self._fixed_out = drama_io.fixed_wiring(self._tp, self._fixed, self._log_decay)
+        wiring = drama_io.fixed_wiring(self._tp, self._fixed, self._log_decay)
+        self._fixed_out = {src: Schedule.of(fire) for src, fire in wiring.items()}
 
     # ------------------------------------------------------- export, state, inspection
     def export_params(self) -> dict[str, Any]:
@@ -405,26 +401,8 @@ class Drama:
         return _copy.deepcopy(self)
 
 
-def _check_units(units: Sequence[str]) -> tuple[str, ...]:
-    names = tuple(units)
-    if not names:
-        raise ValidationError("a DRAMA network needs at least one unit")
-    for name in names:
-        if not isinstance(name, str) or not name or name != name.strip():
-            raise ValidationError(f"invalid DRAMA unit name {name!r}")
-    seen: set[str] = set()
-    for name in names:
-        if name in seen:
-            raise ValidationError(f"duplicate DRAMA unit name {name!r}")
-        seen.add(name)
-    return names
-
-
-def _group_by_tick(targets: IntArray, offsets: FloatArray, e: float, memory: int) -> Schedule:
-    """Eq. 4, first condition, in ticks: target fires at the integer k with -e <= k - o < e."""
-    ticks = np.ceil(offsets - e)
-    hit = (ticks < offsets + e) & (ticks >= 0) & (ticks <= memory)
-    grouped: dict[int, list[int]] = {}
-    for target, k in zip(targets[hit].tolist(), ticks[hit].tolist(), strict=True):
-        grouped.setdefault(int(k), []).append(int(target))
-    return {k: tuple(v) for k, v in sorted(grouped.items())}
+def _stamp(trace: dict[int, int], units: Iterable[int], now: int) -> None:
+    """Record that ``units`` fired at ``now``, moving them to the end (firing order)."""
+    for unit in units:
+        trace.pop(unit, None)
+        trace[unit] = now

@@ -143,8 +143,8 @@ def state_of(net: Drama) -> dict[str, Any]:
         "version": 1,
         "params": net.params.to_dict(),
         "clock": net.clock,
-        "input_tick": tuple((names[k], t) for k, t in sorted(net._input_tick.items())),
-        "excite_tick": tuple((names[k], t) for k, t in sorted(net._excite_tick.items())),
+        "input_tick": _trace_out(names, net._input_tick),
+        "excite_tick": _trace_out(names, net._excite_tick),
         "knowledge": export_knowledge(net),
     }
 
@@ -156,9 +156,19 @@ def network_from_state(cls: type[Drama], data: dict[str, Any]) -> Drama:
     net = cls(tuple(knowledge["units"]), DramaParams.from_dict(dict(data["params"])))
     net.load_params(knowledge, replace=True, strict=True)
     net.clock = int(data["clock"])
-    net._input_tick = {net.index(n): int(t) for n, t in data["input_tick"]}
-    net._excite_tick = {net.index(n): int(t) for n, t in data["excite_tick"]}
+    net._input_tick = _trace_in(net, data["input_tick"])
+    net._excite_tick = _trace_in(net, data["excite_tick"])
     return net
+
+
+def _trace_out(names: tuple[str, ...], trace: dict[int, int]) -> tuple[tuple[str, int], ...]:
+    return tuple((names[k], t) for k, t in sorted(trace.items(), key=lambda kt: (kt[1], kt[0])))
+
+
+def _trace_in(net: Drama, items: Any) -> dict[int, int]:
+    """A trace in firing order (tick, then unit index), as the network keeps it."""
+    pairs = sorted(((int(t), net.index(n)) for n, t in items))
+    return {k: t for t, k in pairs}
 
 
 def list_connections(net: Drama, min_cf: float, limit: int | None) -> list[Connection]:

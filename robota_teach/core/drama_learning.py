@@ -26,6 +26,7 @@ from robota_teach.core.drama_params import DramaParams
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.intp]
 
 
 class Slots(NamedTuple):
@@ -37,39 +38,58 @@ class Slots(NamedTuple):
     cf_alt: FloatArray
 
 
-def associate(old: Slots, sample: FloatArray, params: DramaParams, log_decay: float) -> Slots:
-    """New values of the connections ``old`` after one association with ratios ``sample``."""
-    tp, cf, tpa, cfa = old
+def associate(old: FloatArray, sample: FloatArray, params: DramaParams,
+              log_decay: float) -> FloatArray:
+    """New values of a batch of connections after one association each.
+
+    ``old`` has shape (4, k): rows tp, cf, tp_alt, cf_alt (the ``Slots`` order); ``sample`` the
+    k activation ratios y_j / y_i. Returns the new (4, k) array.
+    """
     a = params.a
+    new = old.copy()
+    tp, cf, tpa, cfa = new  # views into ``new``
     empty = cf <= 0
-    agree = ~empty & (_near(sample, tp, params, log_decay) | (not params.robust_tp))
-    other = ~empty & ~agree
-    challenge = other & (cfa > 0) & _near(sample, tpa, params, log_decay)
-    stray = other & ~challenge
-    seed_alt = stray & (cfa <= 0)
-    weaken_alt = stray & (cfa > 0)
-
-    new_tp = np.where(empty, sample, np.where(agree, _mean(tp, cf / a, sample), tp))
-    new_cf = np.where(empty | agree, cf + a, cf)
-    new_tpa = np.where(challenge, _mean(tpa, cfa / a, sample), np.where(seed_alt, sample, tpa))
-    new_cfa = np.where(challenge | seed_alt, cfa + a, np.where(weaken_alt, cfa - a, cfa))
-    gone = new_cfa <= a * 1e-9
-    new_tpa = np.where(gone, 0.0, new_tpa)
-    new_cfa = np.where(gone, 0.0, new_cfa)
-
-    swap = new_cfa > new_cf
-    return Slots(
-        tp=np.where(swap, new_tpa, new_tp),
-        cf=np.where(swap, new_cfa, new_cf),
-        tp_alt=np.where(swap, new_tp, new_tpa),
-        cf_alt=np.where(swap, new_cf, new_cfa),
-    )
+    log_sample = np.log(sample)
+    agree = ~empty
+    if params.robust_tp:
+        agree &= _near(log_sample, tp, params, log_decay)
+    tp[agree] = _mean(tp[agree], cf[agree] / a, sample[agree])  # eq. 1
+    tp[empty] = sample[empty]
+    cf[agree | empty] += a  # eq. 2
+    other = np.flatnonzero(~(empty | agree))
+    if other.size:
+        _challenge(new, other, sample, log_sample, params, log_decay)
+    return new
 
 
-def _near(sample: FloatArray, ref: FloatArray, params: DramaParams, log_decay: float) -> BoolArray:
+def _challenge(new: FloatArray, idx: IntArray, sample: FloatArray, log_sample: FloatArray,
+               params: DramaParams, log_decay: float) -> None:
+    """Samples that disagree with tp: feed, seed or weaken the challenger; swap if it wins."""
+    a = params.a
+    tp, cf, tpa, cfa = (row[idx] for row in new)
+    s = sample[idx]
+    challenge = (cfa > 0) & _near(log_sample[idx], tpa, params, log_decay)
+    seed = ~challenge & (cfa <= 0)
+    weaken = ~challenge & (cfa > 0)
+    tpa[challenge] = _mean(tpa[challenge], cfa[challenge] / a, s[challenge])
+    tpa[seed] = s[seed]
+    cfa[challenge | seed] += a
+    cfa[weaken] -= a
+    gone = cfa <= a * 1e-9
+    tpa[gone] = 0.0
+    cfa[gone] = 0.0
+    swap = cfa > cf
+    tp[swap], tpa[swap] = tpa[swap], tp[swap]
+    cf[swap], cfa[swap] = cfa[swap], cf[swap]
+    for row, values in zip(new, (tp, cf, tpa, cfa), strict=True):
+        row[idx] = values
+
+
+def _near(log_sample: FloatArray, ref: FloatArray, params: DramaParams,
+          log_decay: float) -> BoolArray:
     """Whether each sample's delay is within learn_tolerance ticks of the reference's."""
     safe = np.where(ref > 0, ref, 1.0)
-    gap = np.abs(np.log(sample) - np.log(safe)) / abs(log_decay)
+    gap = np.abs(log_sample - np.log(safe)) / abs(log_decay)
     near: BoolArray = (ref > 0) & (gap <= params.learn_tolerance)
     return near
 

@@ -3,10 +3,26 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass, fields
 from typing import Any, NamedTuple
 
 from robota_teach.core.errors import ValidationError
+
+
+def check_units(units: Sequence[str]) -> tuple[str, ...]:
+    names = tuple(units)
+    if not names:
+        raise ValidationError("a DRAMA network needs at least one unit")
+    for name in names:
+        if not isinstance(name, str) or not name or name != name.strip():
+            raise ValidationError(f"invalid DRAMA unit name {name!r}")
+    seen: set[str] = set()
+    for name in names:
+        if name in seen:
+            raise ValidationError(f"duplicate DRAMA unit name {name!r}")
+        seen.add(name)
+    return names
 
 
 def modality(name: str) -> str:
