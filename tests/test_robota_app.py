@@ -101,7 +101,7 @@ def test_a_trained_network_loaded_into_a_new_session_retrieves_the_same(store, t
         taught = app.run(store, "teacher", f"key:{key}", None)["actions"]
         copied = app.run(store, "pupil", f"key:{key}", None)["actions"]
         assert taught and copied == taught
-    assert app.run(store, "pupil", "key:1", None)["run"] == "pupil.run9"  # one recorded run per call
+    assert app.run(store, "pupil", "key:1", None)["run"] == "pupil.run9"  # a session per run
 
 
 def test_same_seed_gives_byte_identical_matrices_after_a_rebuild(store, tmp_path):
