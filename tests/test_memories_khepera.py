@@ -1,0 +1,174 @@
+"""Khepera memories as projections: show at a position, query, diff, retract, replay, import."""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+from pathlib import Path
+
+import pytest
+
+from robota_teach.app import khepera, memory
+from robota_teach.app.database import open_store, projections_of
+from robota_teach.sim.khepera import STATE_FEATURES
+from robota_teach.storage.store import EventStore
+from tests.cli_helpers import cli
+
+
+@pytest.fixture
+def live_store(db_path: Path):
+    with open_store(str(db_path)) as store:
+        yield store
+
+
+def teach_episode(store: EventStore, session: str, label: str, actions: list[str],
+                  level: str = "task", goal: bool = True) -> None:
+    khepera.learn_start(store, session, level, label)
+    for action in actions:
+        khepera.mould(store, session, action)
+    if goal:
+        khepera.goal(store, session)
+    khepera.learn_stop(store, session)
+
+
+def small_session(store: EventStore, name: str = "s", seed: int = 5) -> None:
+    khepera.new_session(store, name, seed, "obstacle-room")
+    teach_episode(store, name, "Wander", ["forward", "forward", "turn_left", "forward"])
+
+
+def moulded_rows(store: EventStore, session: str, after: int) -> list[tuple]:
+    """(state, action) of every moulding step stored after ``after``, as the table holds them."""
+    return [(tuple(e.event.state), e.event.action) for e in store.read_stream(session)
+            if e.position > after and e.event_type == "PrimitiveMoulded"]
+
+
+def test_show_at_a_position_sees_the_table_as_it_was(live_store, db_path) -> None:
+    small_session(live_store)
+    middle = live_store.head_position()
+    teach_episode(live_store, "s", "Wander", ["backward", "turn_right"])
+    now = json.loads(cli(db_path, "memory", "show", "s", "Wander", "--json").stdout)
+    then = json.loads(cli(db_path, "memory", "show", "s", "Wander", "--at", str(middle),
+                          "--json").stdout)
+    assert (then["size"], now["size"]) == (5, 8)  # 4 moulds + 1 goal, then 2 moulds + 1 goal
+    assert now["rows"][:5] == then["rows"]
+    assert set(now["weights"]) == set(now["rows"][0]["features"])
+    assert now["k"] >= 1
+
+
+def test_query_explains_the_choice(live_store, db_path) -> None:
+    small_session(live_store)
+    result = cli(db_path, "memory", "query", "s", "Wander", "--state",
+                 "repulsive_force=0,light_distance=150", "--k", "1", "--json")
+    data = json.loads(result.stdout)
+    assert data["label"] in {"forward", "turn_left", "@goal"}
+    assert data["k"] == 1 and data["levels"][0]["level"] == 1
+    row = data["levels"][0]["rows"][0]
+    assert len(row["contributions"]) == 11
+    assert sum(row["contributions"]) == pytest.approx(row["distance"])
+    bad = cli(db_path, "memory", "query", "s", "Wander", "--state", "speed=3")
+    assert bad.exit_code == 1 and "unknown feature 'speed'" in bad.stderr
+
+
+def test_adding_one_episode_diffs_to_exactly_its_rows(live_store, db_path) -> None:
+    small_session(live_store)
+    before = live_store.head_position()
+    teach_episode(live_store, "s", "Wander", ["backward", "turn_right"], goal=False)
+    after = live_store.head_position()
+    data = json.loads(cli(db_path, "memory", "diff", "s", "Wander", "--from", str(before),
+                          "--to", str(after), "--json").stdout)
+    added = [(tuple(r["features"][n] for n in STATE_FEATURES), r["label"])
+             for r in data["rows_added"]]
+    assert added == moulded_rows(live_store, "s", before)
+    assert data["rows_removed"] == []
+
+
+def test_identical_sessions_diff_to_nothing(live_store, db_path) -> None:
+    small_session(live_store, "a", seed=9)
+    small_session(live_store, "b", seed=9)
+    data = json.loads(cli(db_path, "memory", "diff", "a", "b", "--json").stdout)
+    assert all(memory.is_empty_diff(d) for d in data["competences"].values())
+    text = cli(db_path, "memory", "diff", "a", "b").stdout
+    assert "no difference" in text
+
+
+def test_retracting_a_wrong_episode_restores_the_prediction(live_store, db_path) -> None:
+    khepera.new_session(live_store, "r", 3, "empty")
+    teach_episode(live_store, "r", "Go", ["forward"] * 4, level="behaviour", goal=False)
+    state = ",".join(f"{k}={v}" for k, v in zip(
+        ["repulsive_force", "repulsive_angle", "light_distance", "light_angle"],
+        live_store.read_stream("r")[-2].event.state[:4], strict=True))
+
+    def chosen() -> str:
+        return json.loads(cli(db_path, "memory", "query", "r", "Go", "--state", state, "--k", "1",
+                              "--json").stdout)["label"]
+
+    assert chosen() == "forward"
+    start = live_store.head_position() + 1
+    teach_episode(live_store, "r", "Go", ["turn_left"] * 6, level="behaviour", goal=False)
+    end = live_store.head_position()
+    flipped = chosen()
+    result = cli(db_path, "retract", "r", "--from", str(start), "--to", str(end), "--json")
+    assert result.exit_code == 0, result.stderr
+    assert chosen() == "forward"
+    events = json.loads(cli(db_path, "events", "list", "--session", "r", "--json").stdout)
+    assert events[-1]["type"] == "EventsRetracted"
+    assert len(events) == end - live_store.read_stream("r")[0].position + 2, "log kept whole"
+    retraction = events[-1]["position"]
+    assert cli(db_path, "restore", "r", str(retraction)).exit_code == 0
+    assert chosen() == flipped
+    assert cli(db_path, "check").exit_code == 0
+
+
+def test_bad_retractions_are_refused_and_change_nothing(live_store, db_path) -> None:
+    small_session(live_store)
+    before = live_store.head_position()
+    for args, message in ((["--from", "9", "--to", "3"], "after"),
+                          (["--from", "1", "--to", "2"], "first event"),
+                          (["--from", "900", "--to", "901"], "no events")):
+        result = cli(db_path, "retract", "s", *args)
+        assert result.exit_code == 1 and message in result.stderr
+    assert live_store.head_position() == before
+
+
+def test_replay_verifies_and_names_a_tampered_position(live_store, db_path) -> None:
+    small_session(live_store)
+    ok = cli(db_path, "replay", "s", "--verify", "--json")
+    assert ok.exit_code == 0 and json.loads(ok.stdout)["ok"] is True
+    target = [e for e in live_store.read_stream("s") if e.event_type == "PrimitiveMoulded"][2]
+    with sqlite3.connect(db_path) as conn:
+        payload = json.loads(conn.execute("SELECT payload FROM rt_events WHERE position = ?",
+                                          (target.position,)).fetchone()[0])
+        payload["state"][0] += 1.0
+        conn.execute("UPDATE rt_events SET payload = ? WHERE position = ?",
+                     (json.dumps(payload, sort_keys=True, separators=(",", ":")),
+                      target.position))
+    conn.close()
+    bad = cli(db_path, "replay", "s", "--verify")
+    assert bad.exit_code == 1
+    assert f"position {target.position}" in bad.stderr and "'state'" in bad.stderr
+
+
+def test_check_finds_a_projection_that_drifted(live_store, db_path) -> None:
+    small_session(live_store)
+    assert cli(db_path, "check").exit_code == 0
+    with sqlite3.connect(db_path) as conn:
+        conn.execute("DELETE FROM rt_events WHERE position = (SELECT max(position) FROM "
+                     "rt_events)")
+    conn.close()
+    result = cli(db_path, "check", "--json")
+    assert result.exit_code == 1
+    assert any("tracked position" in p for p in json.loads(result.stdout)["problems"])
+
+
+def test_rebuild_gives_the_projection_back(live_store, db_path) -> None:
+    small_session(live_store)
+    before = projections_of(live_store).state_at("s")[0].hierarchy.summary()
+    with sqlite3.connect(db_path) as conn:
+        conn.execute("DELETE FROM rt_projections")
+        conn.execute("DELETE FROM rt_checkpoints")
+    conn.close()
+    assert cli(db_path, "check").exit_code == 1
+    assert cli(db_path, "rebuild").exit_code == 0
+    assert cli(db_path, "check").exit_code == 0
+    with open_store(str(db_path)) as fresh:
+        assert projections_of(fresh).state_at("s")[0].hierarchy.summary() == before
