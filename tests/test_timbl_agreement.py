@@ -141,6 +141,18 @@ CRAFTED = {
     "first seen": ([[1, 0], [1, 0], [2, 0], [2, 0], [9, 1], [9, 1]], list("baabcc"), 1),
     # |0.2 - 0.1| and |0.2 - 0.3| differ in the last bit: one level, so a tie, re-voted to a
     "epsilon level": ([[0.1, 0], [0.3, 0], [0.9, 0], [0.0, 1], [1.0, 1]], list("abacc"), 1),
+    # from 0.3 the row at 0.2 is nearer by one ulp than the row at 0.4, in either row order
+    "epsilon level, low row first": (
+        [[0.2, 0], [0.4, 0], [0.9, 0], [0, 1], [1, 1]],
+        list("abbcc"),
+        1,
+    ),
+    "epsilon level, high row first": (
+        [[0.4, 0], [0.2, 0], [0.9, 0], [0, 1], [1, 1]],
+        list("babcc"),
+        1,
+    ),
+    "one class only": ([[1, 0], [2, 1], [3, 0]], ["a", "a", "a"], 2),
     "fewer levels than k": ([[1, 0], [1, 0], [3, 1]], ["b", "a", "c"], 4),
     "tiny range uses overlap": ([[0, 1], [1e-20, 2], [0, 3], [1e-20, 4], [0, 5]], list("ababb"), 1),
 }
@@ -150,7 +162,9 @@ CRAFTED = {
 def test_crafted_tie_and_metric_cases_agree(name: str, tmp_path: Path) -> None:
     rows, labels, k = CRAFTED[name]
     matrix = np.asarray(rows, dtype=float)
-    queries = np.array([[0, 0], [0, 2], [5e-21, 1], [1, 0], [11, -1], [0.2, 0], [0.3, 0.5]])
+    queries = np.array(
+        [[0, 0], [0, 2], [5e-21, 1], [1, 0], [11, -1], [0.2, 0], [0.3, 0], [0.3, 0.5]]
+    )
     table = MemoryTable(["x", "y"])
     table.add_many(matrix, labels)
     expected, weights = run_timbl(tmp_path, matrix, labels, queries, k)

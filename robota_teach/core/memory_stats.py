@@ -25,7 +25,7 @@ class FeatureCounts:
     def __init__(self) -> None:
         self._index: dict[float, int] = {}
         self._values = np.empty(16, dtype=float)
-        self._counts = np.zeros((16, 1), dtype=np.int64)
+        self._counts = np.zeros((16, 1), dtype=np.int32)
 
     @property
     def n_distinct(self) -> int:
@@ -72,7 +72,7 @@ class FeatureCounts:
     def _ensure_classes(self, n_classes: int) -> None:
         missing = n_classes - self._counts.shape[1]
         if missing > 0:
-            extra = np.zeros((self._counts.shape[0], missing), dtype=np.int64)
+            extra = np.zeros((self._counts.shape[0], missing), dtype=np.int32)
             self._counts = np.concatenate((self._counts, extra), axis=1)
 
 
