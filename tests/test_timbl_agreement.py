@@ -170,3 +170,35 @@ def test_crafted_tie_and_metric_cases_agree(name: str, tmp_path: Path) -> None:
     expected, weights = run_timbl(tmp_path, matrix, labels, queries, k)
     np.testing.assert_allclose(table.feature_weights(), weights, rtol=0, atol=1e-9)
     assert table.predict(queries, k=k) == expected
+
+
+def random_table(seed: int) -> tuple[np.ndarray, list[str], np.ndarray]:
+    """A random mix of column kinds, sizes and class counts, and queries near the rows."""
+    rng = np.random.default_rng(seed)
+    n, n_features = int(rng.integers(3, 120)), int(rng.integers(1, 7))
+    columns = []
+    for kind in rng.integers(0, 4, n_features):
+        if kind == 0:
+            columns.append(rng.integers(0, int(rng.integers(1, 6)), n).astype(float))
+        elif kind == 1:
+            columns.append(rng.uniform(-1, 1, n).round(int(rng.integers(1, 3))))
+        elif kind == 2:
+            columns.append(rng.choice([0.1, 0.2, 0.3, 0.7], n))
+        else:
+            columns.append(rng.normal(0, 10, n))
+    rows = np.column_stack(columns)
+    labels = [f"c{int(v)}" for v in rng.integers(0, int(rng.integers(1, 5)), n)]
+    near = rows[rng.integers(0, n, 10)] * rng.choice([1, 0.5, 2], (10, n_features))
+    near += rng.choice([0, 0.1, -0.1], (10, n_features))
+    return rows, labels, np.vstack([rows[rng.integers(0, n, 10)], near])
+
+
+@pytest.mark.parametrize("seed", range(1000, 1030))
+def test_random_tables_agree(seed: int, tmp_path: Path) -> None:
+    rows, labels, queries = random_table(seed)
+    table = MemoryTable([f"f{i}" for i in range(1, rows.shape[1] + 1)])
+    table.add_many(rows, labels)
+    for k in range(1, 6):
+        expected, weights = run_timbl(tmp_path, rows, labels, queries, k)
+        np.testing.assert_allclose(table.feature_weights(), weights, rtol=0, atol=1e-9)
+        assert table.predict(queries, k=k) == expected, f"k={k}"
