@@ -1,0 +1,51 @@
+"""The Robota memory projection: the DRAMA network folded from a session's detector events."""
+
+from __future__ import annotations
+
+import copy
+from typing import Any
+
+from robota_teach.core.drama import Drama
+from robota_teach.core.events import StoredEvent
+from robota_teach.core.robota import fold
+
+
+class RobotaMemoryAdapter:
+    robot = "robota"
+
+    def start(self) -> fold.FoldState:
+        return fold.FoldState()
+
+    def apply(self, state: fold.FoldState, stored: StoredEvent) -> fold.FoldState:
+        return fold.apply(state, stored)
+
+    def dump(self, state: fold.FoldState) -> dict[str, Any]:
+        driver = state.driver
+        return {
+            "network": None if driver is None else driver.net.to_state(),
+            "clock": 0 if driver is None else driver.clock,
+            "learn": True if driver is None else driver.learn,
+            "recall": False if driver is None else driver.recall,
+            "keys": state.keys,
+            "pending_tick": state.pending_tick,
+            "pending": list(state.pending),
+        }
+
+    def load(self, data: dict[str, Any]) -> fold.FoldState:
+        driver = None
+        if data["network"] is not None:
+            driver = fold.NetworkDriver(Drama.from_state(data["network"]), int(data["clock"]),
+                                        bool(data["learn"]), bool(data["recall"]))
+        return fold.FoldState(driver, int(data["keys"]), int(data["pending_tick"]),
+                              list(data["pending"]))
+
+
+ADAPTER = RobotaMemoryAdapter()
+
+
+def network_of(state: fold.FoldState) -> Drama:
+    """The network with every input so far presented (the projection itself is left as is)."""
+    settled = fold.FoldState(copy.deepcopy(state.driver), state.keys, state.pending_tick,
+                             list(state.pending))
+    fold.flush(settled)
+    return settled.net
