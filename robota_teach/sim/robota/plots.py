@@ -32,7 +32,7 @@ def plot_run(path: Path, trigger: str, stream: list[StoredEvent], trigger_units:
     import matplotlib.pyplot as plt
 
     taught = _rises_around(stream, trigger_units, memory)
-    got = [(int(r["tick"]), str(r["unit"])) for r in retrieved]
+    got = [(0, u) for u in trigger_units] + [(int(r["tick"]), str(r["unit"])) for r in retrieved]
     names = sorted({u for _t, u in taught} | {u for _t, u in got})
     row = {u: n for n, u in enumerate(names)}
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 2 + 0.35 * max(len(names), 2) * 2),
