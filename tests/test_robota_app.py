@@ -143,6 +143,8 @@ def test_run_records_its_own_session_and_plots(store, tmp_path):
     assert (tmp_path / "run.png").stat().st_size > 0
     info = store.get_session(result["run"])
     assert (info.kind, info.parent) == ("run", "robota-sentences")
+    with pytest.raises(ValidationError, match="recorded run"):
+        app.press(store, result["run"], 1)
     types = {e.event_type for e in store.read_stream(result["run"])}
     assert {"SwitchTouched", "SensorChanged", "SoundPlayed"} <= types
 

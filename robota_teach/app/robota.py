@@ -68,6 +68,9 @@ class _Session:
             raise ValidationError(
                 f"session {name!r} is a {info.robot} session; this command needs a robota session"
             )
+        if info.kind == "run":
+            raise ValidationError(f"session {name!r} is a recorded run of {info.parent!r}; "
+                                  "use the teaching session")
         stream = store.read_stream(name)
         self.store, self.info, self.stream = store, info, stream
         self.version = len(stream)
