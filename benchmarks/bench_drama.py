@@ -4,11 +4,11 @@ Run: ``python3 benchmarks/bench_drama.py [--quick]``. Prints medians and ratios;
 nothing (the target, <= 0.2 ms per tick at N = 2048 with <= 10 active units, is read off).
 
 Workload per N: a network trained on random 5-unit sequences (every unit has learned
-connections), then a random input stream with one input every 100 (then 30) ticks on average;
-with the ~307-tick memory span that keeps about 10 (then 40-60) units active, counting the
-units the network itself excites. Every tick is timed: the median and the mean over all ticks
-(the mean includes learning and the schedule rebuilds it causes), the median over input ticks
-(learning ticks), and the mean number of active units are printed.
+connections), then a random input stream with one input every 250, 100 and 30 ticks on
+average; with the ~307-tick memory span that keeps roughly 10, 20 and 30-100 units active,
+counting the units the network itself excites. Every tick is timed: the median and the mean
+over all ticks (the mean includes learning and the schedule rebuilds it causes), the median
+over input ticks (learning ticks), and the mean number of active units are printed.
 
 The dense baseline is what a direct transcription of eq. 3-4 does each tick: for every pair
 (i, j) test |log tp_ij - log y_j| against e and cf_ij against max_j(cf_ij) / T, over the full
@@ -109,12 +109,14 @@ def teaching_rebuild(rng: np.random.Generator, total_ticks: int) -> tuple[float,
     actions = [f"a:{k}" for k in range(15)]
     keys = [f"key:{k}" for k in range(8)]
     net = Drama([*actions, *keys])
-    plan: list[tuple[int, int]] = []  # (gap before, unit)
-    while sum(g for g, _ in plan) < total_ticks:
-        for unit in rng.choice(15, size=int(rng.integers(2, 5)), replace=False).tolist():
+    plan: list[tuple[int, int]] = []  # (gap before, unit); unit -1 is a pause
+    planned = 0
+    while planned < total_ticks:
+        lesson = rng.choice(15, size=int(rng.integers(2, 5)), replace=False).tolist()
+        for unit in [*lesson, 15 + int(rng.integers(8))]:
             plan.append((int(rng.integers(10, 61)), unit))
-        plan.append((int(rng.integers(10, 61)), 15 + int(rng.integers(8))))
         plan.append((net.memory_ticks + 1, -1))
+        planned += sum(g for g, _ in plan[-len(lesson) - 2:])
     start = time.perf_counter()
     events = 0
     for gap, unit in plan:
@@ -140,7 +142,7 @@ def main() -> None:
     for n in (32, 128, 512, 2048):
         net = trained_network(n, rng, lessons=max(50, n // 4))
         dense = dense_tick_ns(net, repeats=5 if n == 2048 else 20)
-        for rate in (1 / 100, 1 / 30):
+        for rate in (1 / 250, 1 / 100, 1 / 30):
             time_ticks(net, rng, 500, rate)  # warm-up
             med, mean, med_input, active = time_ticks(net, rng, ticks, rate)
             print(f"{n:>6} {f'1/{round(1 / rate)}':>6} {active:>7.1f} {med / 1e3:>10.1f} "

@@ -126,6 +126,38 @@ def test_experiment2_percept_retrieves_words_in_grammatical_order() -> None:
         assert [t for t, _ in got] == [t for t, _ in trace[1:]]  # eq. 4 forward: exact delays
 
 
+def test_recalled_units_do_not_chain_into_other_lessons() -> None:
+    """A unit shared by two lessons, recalled by one key, does not continue the other lesson."""
+    net = action_net(2)
+    teach(net, [(0, "act:arm_left"), (20, "act:tilt"), (40, "key:0")])
+    teach(net, [(0, "act:head_left"), (30, "act:arm_left"), (50, "key:1")])
+    # act:arm_left, as a cue, predicts act:tilt 20 ticks later (lesson 1); recalled, it does not
+    assert [u for _, u in recalled(net, "key:1", "act")] == ["act:head_left", "act:arm_left"]
+    assert "act:tilt" in [u for _, u in recalled(net, "act:arm_left", "act")]
+
+
+def test_retrieve_leaves_the_network_untouched() -> None:
+    lessons = random_sequences(np.random.default_rng(10), 2)
+    net = action_net(2)
+    for trace in lessons.values():
+        teach(net, trace)
+    net.tick_named(["act:tilt"])
+    before, digest = net.to_state(), net.matrices_digest()
+    first = net.retrieve(["key:0"])
+    assert net.retrieve(["key:0"]) == first != []
+    assert net.to_state() == before and net.matrices_digest() == digest
+
+
+def test_recall_off_leaves_only_the_fixed_reflexes() -> None:
+    net = mirror_net()
+    teach(net, [(0, "ir:chest_right"), (25, "ir:chest_left"), (40, "key:1")])
+    assert recalled(net, "key:1", "ir") == [(1, "ir:chest_right"), (26, "ir:chest_left")]
+    out = [net.tick_named(["key:1"] if t == 0 else [], recall=False) for t in range(30)]
+    assert out[0] == ["key:1"] and not any(out[1:])
+    out = [net.tick_named(["ir:chest_left"] if t == 0 else [], recall=False) for t in range(3)]
+    assert out == [["ir:chest_left"], ["arm:right_up"], []]
+
+
 def test_capacity_32_keys() -> None:
     lessons = random_sequences(np.random.default_rng(3), 32)
     net = action_net(32)
