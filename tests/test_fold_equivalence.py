@@ -97,3 +97,48 @@ def assert_equivalent(adapter: FoldAdapter, events: list[StoredEvent]) -> None:
 @given(khepera_session())
 def test_khepera_memory_folds_agree(events: list[StoredEvent]) -> None:
     assert_equivalent(KHEPERA, events)
+
+
+ROBOTA_UNITS = ["switch:foot_left", "switch:hand_right", "switch:mouth", "tilt:vertical",
+                "key:1", "key:2", "key:3", "key:5", "motor:arm_left", "motor:head_right",
+                "ir:chest_left"]
+
+
+@st.composite
+def robota_session(draw: st.DrawFn) -> list[StoredEvent]:
+    from robota_teach.core.robota.events import ConnectionsErased, SensorChanged, TicksWaited
+
+    events: list[tuple[Any, int]] = [(SessionStarted("s", "robota", 1, settings={"keys": 8}), 0)]
+    tick = 0
+    for _ in range(draw(st.integers(1, 16))):
+        tick += draw(st.integers(1, 40))
+        kind = draw(st.integers(0, 12))
+        if kind == 0:
+            events.append((ConnectionsErased("switch", "key"), tick))
+        elif kind == 1:
+            wait = draw(st.integers(1, 30))
+            events.append((TicksWaited(wait), tick))
+            tick += wait
+        else:
+            unit = draw(st.sampled_from(ROBOTA_UNITS))
+            events.append((SensorChanged(unit, 1, tick), tick))
+            tick += 1
+            events.append((SensorChanged(unit, 0, tick), tick))
+    return [StoredEvent(n, "s", n, e.event_type, e.schema_version, t, "", e)
+            for n, (e, t) in enumerate(events, start=1)]
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(robota_session())
+def test_drama_weights_folds_agree(events: list[StoredEvent]) -> None:
+    from robota_teach.app.robota_memory import ADAPTER as ROBOTA
+    from robota_teach.app.robota_memory import network_of
+
+    assert_equivalent(ROBOTA, events)
+    # and the matrices themselves, byte for byte, after presenting what is pending
+    full = network_of(fold(ROBOTA, events)).matrices_bytes()
+    for split in (len(events) // 3, len(events) // 2):
+        checkpoint = ROBOTA.load(ROBOTA.dump(fold(ROBOTA, events[:split])))
+        for stored in events[split:]:
+            checkpoint = ROBOTA.apply(checkpoint, stored)
+        assert network_of(checkpoint).matrices_bytes() == full
