@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import robota_teach.core.all_events  # noqa: F401
 from robota_teach.core.robota.events import (
@@ -103,3 +105,35 @@ def test_noise_is_seeded_and_corrupts_about_the_given_fraction():
     extras = sum(1 for _t, e in a if isinstance(e, DemonstratorMoved))
     corrupted = len(acts) - (untouched - extras)
     assert 0.25 < corrupted / len(acts) < 0.40  # extras keep their act: counted as corrupted
+
+
+def _stored(log):
+    from robota_teach.core.events import StoredEvent
+
+    return [StoredEvent(n + 1, "s", n + 1, e.event.event_type, e.event.schema_version, e.tick,
+                        "", e.event) for n, e in enumerate(log)]
+
+
+ACT_CHOICES = [DemonstratorMoved(m) for m in ("hand-left", "hand-right", "look-left")] + [
+    KeyPressed(1), KeyPressed(2), TicksWaited(7), TicksWaited(40), TicksWaited(350)]
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.lists(st.sampled_from(ACT_CHOICES), min_size=1, max_size=25),
+       st.lists(st.integers(0, 24), max_size=4))
+def test_replaying_at_any_split_continues_exactly_like_one_world(acts, splits):
+    from robota_teach.core.robota import fold as fold_module
+    from robota_teach.sim.robota.world import RobotaWorld
+
+    whole = world()
+    for act in acts:
+        whole.act(act)
+    pieces = world()
+    for n, act in enumerate(acts):
+        if n in splits:  # a new command: rebuild from what was stored so far
+            pieces = RobotaWorld.replay(_stored(pieces.log))
+        pieces.act(act)
+    assert pieces.log == whole.log
+    assert pieces.matrices_bytes() == whole.matrices_bytes()
+    folded = fold_module.fold(_stored(whole.log)).net.matrices_bytes()
+    assert folded == whole.matrices_bytes()
