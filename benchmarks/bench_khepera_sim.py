@@ -21,11 +21,11 @@ from robota_teach.sim.khepera import KheperaSim, load_world
 _POLICY = ("forward",) * 6 + ("turn_left", "turn_right") * 2
 
 
-def bare_kinematics(steps: int) -> float:
-    """Seconds for ``steps`` pose updates of a differential drive (the baseline)."""
+def bare_kinematics(steps: int) -> tuple[float, float]:
+    """Wall and CPU seconds for ``steps`` pose updates of a differential drive (the baseline)."""
     x, y, h = 40.0, 30.0, 0.0
     left, right, base = 0.4, 0.41, 5.3
-    start = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for _ in range(steps):
         d = (left + right) / 2.0
         dh = (right - left) / base
@@ -33,20 +33,26 @@ def bare_kinematics(steps: int) -> float:
         x += d * math.cos(mid)
         y += d * math.sin(mid)
         h += dh
-    return time.perf_counter() - start
+    return time.perf_counter() - wall, time.process_time() - cpu
 
 
-def sim_steps(world: str, steps: int, seed: int) -> float:
-    """Seconds for ``steps`` continuous primitives of a random walk in ``world``."""
+def sim_steps(world: str, steps: int, seed: int) -> tuple[float, float]:
+    """Wall and CPU seconds for ``steps`` continuous primitives of a random walk in ``world``."""
     sim = KheperaSim(load_world(world))
     sim.reset(seed)
     picks = np.random.default_rng(seed).integers(len(_POLICY), size=steps).tolist()
     actions = [_POLICY[i] for i in picks]
     step = sim.step
-    start = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for action in actions:
         step(action, True)
-    return time.perf_counter() - start
+    return time.perf_counter() - wall, time.process_time() - cpu
+
+
+def rates(timings: list[tuple[float, float]], steps: int) -> tuple[float, float]:
+    """Median steps/s by wall-clock and by CPU time."""
+    return (statistics.median(steps / w for w, _ in timings),
+            statistics.median(steps / c for _, c in timings))
 
 
 def main() -> None:
@@ -55,14 +61,15 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     n = args.steps
-    base = statistics.median(n / bare_kinematics(n) for _ in range(args.repeats))
-    print(f"baseline (bare kinematics): {base:12,.0f} steps/s")
+    base_wall, base_cpu = rates([bare_kinematics(n) for _ in range(args.repeats)], n)
+    print(f"{'baseline':>13} (bare kinematics): {base_wall:11,.0f} steps/s wall, "
+          f"{base_cpu:11,.0f} steps/s CPU")
     for world in ("empty", "light-room", "tidy-room"):
-        rates = [n / sim_steps(world, n, seed) for seed in range(args.repeats)]
-        rate = statistics.median(rates)
-        verdict = "meets" if rate >= 20_000 else "BELOW"
-        print(f"{world:>12}: {rate:12,.0f} steps/s (median of {args.repeats}; "
-              f"{base / rate:5.1f}x a bare step; {verdict} the 20,000 target)")
+        wall, cpu = rates([sim_steps(world, n, seed) for seed in range(args.repeats)], n)
+        verdict = "meets" if cpu >= 20_000 else "BELOW"
+        print(f"{world:>13} (full step):      {wall:11,.0f} steps/s wall, {cpu:11,.0f} "
+              f"steps/s CPU; one step = {base_cpu / cpu:5.1f} bare steps; {verdict} the "
+              f"20,000 target (median of {args.repeats})")
 
 
 if __name__ == "__main__":

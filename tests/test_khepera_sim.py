@@ -253,9 +253,8 @@ def test_scaffolding_errors_are_clear() -> None:
         sim.move_robot(Pose(-5.0, 10.0, 0.0))
 
 
-@pytest.mark.parametrize("name", ["empty", "light-room", "obstacle-room", "tidy-room"])
+@pytest.mark.parametrize("name", builtin_worlds())
 def test_builtin_worlds_round_trip_through_dict_and_toml(name: str) -> None:
-    assert name in builtin_worlds()
     spec = load_world(name)
     assert WorldSpec.from_dict(spec.to_dict()) == spec
     assert parse_world_toml(dump_world_toml(spec)) == spec
@@ -285,6 +284,11 @@ material = "wood"
 x = 20.0
 y = 10.0
 """
+
+
+def test_the_builtin_worlds_are_there() -> None:
+    assert {"empty", "light-room", "obstacle-room", "tidy-room", "tidy-small"} <= set(
+        builtin_worlds())
 
 
 def test_world_validation_error_names_field_and_line() -> None:
@@ -321,3 +325,15 @@ def test_plot_run_writes_an_image(tmp_path: object) -> None:
         path.append(sim.pose)
     plot_run(sim.spec, path, str(out), title="five steps")
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_continuous_motion_keeps_going_until_another_command() -> None:
+    sim = fresh(empty_spec())
+    sim.step("forward", continuous=True)
+    x1 = sim.pose.x
+    _, info = sim.advance()
+    assert info["moving"] and sim.pose.x > x1 + 0.3
+    sim.step("forward")  # a discrete command ends with the wheels stopped
+    x2 = sim.pose.x
+    _, info = sim.advance()
+    assert not info["moving"] and sim.pose.x == x2

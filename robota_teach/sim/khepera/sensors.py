@@ -29,6 +29,9 @@ _RAYS_LOCAL = tuple(tuple((math.cos(a + o), math.sin(a + o), w)
 _INF = float("inf")
 _SPREAD = max(abs(o) for o in B.IR_RAY_OFFSETS)
 _COS_SPREAD, _SIN_SPREAD = math.cos(_SPREAD), math.sin(_SPREAD)
+_IR_B, _IR_CC = -2.0 * B.IR_X0, B.IR_C
+_TAN_SPREAD, _SEC_SPREAD = math.tan(_SPREAD), 1.0 / math.cos(_SPREAD)
+_NOISE_ABS, _NOISE_REL, _IR_MAX = B.IR_NOISE_ABS, B.IR_NOISE_REL, B.IR_MAX
 _NPIX = B.CAMERA_PIXELS
 _HALF_FOV = B.CAMERA_FOV / 2.0
 _PER_RADIAN = 1.0 / B.PIXEL_ANGLE
@@ -47,48 +50,54 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
                  noise: list[float], ni: int) -> tuple[list[int], int]:
     """Eight proximity readings 0..1023 (KiKS order), each the weighted sum of three rays."""
     reach = _IR_REACH
-    rng_ = B.IR_RANGE
     walls = x < reach or y < reach or width - x < reach or height - y < reach
     near_boxes = [b for b in boxes
                   if b[0] - reach < x < b[2] + reach and b[1] - reach < y < b[3] + reach]
     near_circles = [c for c in circles
                     if (c[0] - x) ** 2 + (c[1] - y) ** 2 < (reach + c[2]) ** 2]
-    out = []
     if not (walls or near_boxes or near_circles):
-        for k in range(8):
-            v = noise[ni + k] * B.IR_NOISE_ABS
-            out.append(int(v + 0.5) if v > 0.0 else 0)
-        return out, ni + 8
+        return [int(v + 0.5) if v > 0.0 else 0
+                for v in [n * _NOISE_ABS for n in noise[ni:ni + 8]]], ni + 8
+    out = []
     shapes = bool(near_boxes or near_circles)
-    for k in range(8):
-        lx, ly, fx, fy = SENSOR_LOCAL[k]
+    rng_ = B.IR_RANGE
+    for (lx, ly, fx, fy), rays, nz in zip(SENSOR_LOCAL, _RAYS_LOCAL, noise[ni:ni + 8],
+                                          strict=True):
         sx = x + ch * lx - sh * ly
         sy = y + sh * lx + ch * ly
-        # Which walls can one of this sensor's rays reach within range? A ray's component
-        # towards a wall is at most the axis component plus the cone's sideways spread.
         east = west = north = south = False
         if walls:
+            # A wall is worth casting at if it is in range and one of the rays, which lie
+            # within +-15 degrees of the axis, can point at it steeply enough to reach it.
             ax = ch * fx - sh * fy
             ay = sh * fx + ch * fy
-            abs_x = ax if ax > 0.0 else -ax
-            abs_y = ay if ay > 0.0 else -ay
-            sx_max = 1.0 if ax >= _COS_SPREAD else ax * _COS_SPREAD + abs_y * _SIN_SPREAD
-            sx_min = -1.0 if ax <= -_COS_SPREAD else ax * _COS_SPREAD - abs_y * _SIN_SPREAD
-            sy_max = 1.0 if ay >= _COS_SPREAD else ay * _COS_SPREAD + abs_x * _SIN_SPREAD
-            sy_min = -1.0 if ay <= -_COS_SPREAD else ay * _COS_SPREAD - abs_x * _SIN_SPREAD
-            east = width - sx < rng_ * sx_max + 1e-9
-            west = sx < -rng_ * sx_min + 1e-9
-            north = height - sy < rng_ * sy_max + 1e-9
-            south = sy < -rng_ * sy_min + 1e-9
-        total = 0.0
+            p = width - sx
+            if p < rng_:
+                east = p < rng_ * _reach_cos(ax, ay) + 1e-9
+            if sx < rng_:
+                west = sx < rng_ * _reach_cos(-ax, ay) + 1e-9
+            p = height - sy
+            if p < rng_:
+                north = p < rng_ * _reach_cos(ay, ax) + 1e-9
+            if sy < rng_:
+                south = sy < rng_ * _reach_cos(-ay, ax) + 1e-9
         sensor_boxes, sensor_circles = near_boxes, near_circles
-        if shapes:  # only the shapes within range of this sensor
-            sensor_boxes = [b for b in near_boxes if b[0] - rng_ < sx < b[2] + rng_
-                            and b[1] - rng_ < sy < b[3] + rng_]
-            sensor_circles = [c for c in near_circles
-                              if (c[0] - sx) ** 2 + (c[1] - sy) ** 2 < (rng_ + c[2]) ** 2]
+        if shapes:  # only the shapes this sensor's cone can reach
+            if not walls:
+                ax = ch * fx - sh * fy
+                ay = sh * fx + ch * fy
+            sensor_boxes, sensor_circles = [], []
+            for b in near_boxes:
+                # the box's bounding circle in the cone (conservative)
+                hw, hh = (b[2] - b[0]) * 0.5, (b[3] - b[1]) * 0.5
+                if _in_cone(b[0] + hw - sx, b[1] + hh - sy, ax, ay, math.sqrt(hw * hw + hh * hh)):
+                    sensor_boxes.append(b)
+            for c in near_circles:
+                if _in_cone(c[0] - sx, c[1] - sy, ax, ay, c[2]):
+                    sensor_circles.append(c)
+        total = 0.0
         if east or west or north or south or sensor_boxes or sensor_circles:
-            for rx, ry, w in _RAYS_LOCAL[k]:
+            for rx, ry, w in rays:
                 dx = ch * rx - sh * ry
                 dy = sh * rx + ch * ry
                 d = rng_
@@ -108,20 +117,62 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
                     d = _cast_shapes(sx, sy, dx, dy, d, sensor_boxes, sensor_circles)
                 if d < rng_:
                     d = d if d > 0.0 else 0.0
-                    total += w * _IR_NUM / (d * d - 2.0 * B.IR_X0 * d + B.IR_C)
-        v = total + noise[ni + k] * (B.IR_NOISE_ABS + B.IR_NOISE_REL * total)
-        out.append(0 if v <= 0.0 else (B.IR_MAX if v >= B.IR_MAX else int(v + 0.5)))
+                    total += w * _IR_NUM / (d * d + _IR_B * d + _IR_CC)
+        v = total + nz * (_NOISE_ABS + _NOISE_REL * total)
+        out.append(0 if v <= 0.0 else (_IR_MAX if v >= _IR_MAX else int(v + 0.5)))
     return out, ni + 8
+
+
+def _in_cone(ox: float, oy: float, ax: float, ay: float, r: float) -> bool:
+    """Can a ray of the sensor cone (axis ``ax, ay``) reach a disc at offset ``ox, oy``?
+
+    Conservative: the disc must come within range and within the cone widened by its radius.
+    """
+    along = ox * ax + oy * ay
+    if along < -r or along > B.IR_RANGE + r:
+        return False
+    across = ox * ay - oy * ax
+    return (across if across > 0.0 else -across) <= (along if along > 0.0 else 0.0) * _TAN_SPREAD \
+        + r * _SEC_SPREAD
+
+
+def _reach_cos(toward: float, across: float) -> float:
+    """Largest component towards a wall of the rays around an axis with components
+    ``toward`` (along the wall's outward normal) and ``across``."""
+    if toward >= _COS_SPREAD:
+        return 1.0
+    return toward * _COS_SPREAD + (across if across > 0.0 else -across) * _SIN_SPREAD
 
 
 def _cast_shapes(sx: float, sy: float, dx: float, dy: float, best: float,
                  boxes: list[tuple[float, float, float, float]],
                  circles: list[tuple[float, float, float]]) -> float:
     """Distance along a unit ray to the nearest box or circle, if nearer than ``best``."""
-    for x0, y0, x1, y1 in boxes:
-        t = _ray_box(sx, sy, dx, dy, x0, y0, x1, y1)
-        if t < best:
-            best = t
+    for x0, y0, x1, y1 in boxes:  # slab test, as _ray_box, inlined for speed
+        if dx > 1e-12 or dx < -1e-12:
+            tn = (x0 - sx) / dx
+            tf = (x1 - sx) / dx
+            if tn > tf:
+                tn, tf = tf, tn
+        elif x0 <= sx <= x1:
+            tn, tf = -_INF, _INF
+        else:
+            continue
+        if dy > 1e-12 or dy < -1e-12:
+            ta = (y0 - sy) / dy
+            tb = (y1 - sy) / dy
+            if ta > tb:
+                ta, tb = tb, ta
+            if ta > tn:
+                tn = ta
+            if tb < tf:
+                tf = tb
+        elif not y0 <= sy <= y1:
+            continue
+        if tf >= 0.0 and tn <= tf:
+            t = tn if tn > 0.0 else 0.0
+            if t < best:
+                best = t
     for cx, cy, r in circles:
         ox = cx - sx
         oy = cy - sy
@@ -197,8 +248,8 @@ class CameraFrame:
 
     Kept as noiseless base levels plus the noise it will add, and only turned into pixels when
     read: while nothing is in view every base level is the background, so the darkest pixel
-    follows from the smallest noise value alone, with exactly the same result. Rounding is to the
-    nearest integer, ties to even (numpy's rint and Python's round agree).
+    follows from the smallest noise value alone, with exactly the same result. Levels are
+    rounded half up and clamped to 0..255.
     """
 
     __slots__ = ("_base", "_noise", "_block", "_at", "_bytes")
@@ -214,11 +265,12 @@ class CameraFrame:
     def pixel_bytes(self) -> bytes:
         """The 64 pixels as bytes (one grey level each)."""
         if self._bytes is None:
-            base = _BACKGROUND if self._base is None else np.array(self._base)
-            v = base + B.CAMERA_NOISE * self._block[self._at:self._at + _NPIX]
-            np.rint(v, out=v)
-            np.clip(v, 0.0, 255.0, out=v)
-            self._bytes = v.astype(np.uint8).tobytes()
+            v = self._block[self._at:self._at + _NPIX] * B.CAMERA_NOISE
+            v += _BACKGROUND_HALF if self._base is None else self._base
+            if self._base is not None:
+                v += 0.5
+            np.clip(v, 0.0, 255.5, out=v)
+            self._bytes = v.astype(np.uint8).tobytes()  # truncation: rounds half up
         return self._bytes
 
     def pixels(self) -> list[int]:
@@ -227,12 +279,12 @@ class CameraFrame:
     def darkest(self) -> int:
         if self._base is None and self._bytes is None:
             at = self._at
-            low = round(B.GREY_BACKGROUND + B.CAMERA_NOISE * min(self._noise[at:at + _NPIX]))
-            return 0 if low < 0 else (255 if low > 255 else low)
+            low = min(self._noise[at:at + _NPIX]) * B.CAMERA_NOISE + (B.GREY_BACKGROUND + 0.5)
+            return 0 if low < 0.0 else (255 if low >= 255.0 else int(low))
         return min(self.pixel_bytes())
 
 
-_BACKGROUND = np.full(B.CAMERA_PIXELS, B.GREY_BACKGROUND)
+_BACKGROUND_HALF = np.full(B.CAMERA_PIXELS, B.GREY_BACKGROUND + 0.5)
 
 
 def camera(x: float, y: float, ch: float, sh: float,
@@ -244,6 +296,8 @@ def camera(x: float, y: float, ch: float, sh: float,
     for cx, cy, code in containers:
         vx, vy = cx - x, cy - y
         fwd = ch * vx + sh * vy
+        if fwd < 0.0:  # behind the robot: the view is only 36 degrees wide
+            continue
         lat = -sh * vx + ch * vy
         dist = math.sqrt(vx * vx + vy * vy)
         half = math.asin(min(1.0, B.CONTAINER_RADIUS / dist))

@@ -69,6 +69,18 @@ class KheperaSim(ScaffoldMixin):
                 "moving": self._moving is not None, "grasped": grasped, "dropped": dropped}
         return np.array(self._vector), info
 
+    def advance(self) -> tuple[np.ndarray, dict[str, Any]]:
+        """One tick with no new command: a continuous motion keeps going, else nothing moves."""
+        self._reserve_noise()
+        collided = False
+        if self._moving is not None:
+            collided, _ = self._move(self._moving, True)
+        self._tick += 1
+        self._sense()
+        info = {"collided": collided, "tick": self._tick, "ticks": 1,
+                "moving": self._moving is not None, "grasped": None, "dropped": None}
+        return np.array(self._vector), info
+
     def state_vector(self) -> np.ndarray:
         """The current Table 1 vector (STATE_FEATURES order), from the latest sensor readings."""
         self._require_reset()
@@ -129,7 +141,7 @@ class KheperaSim(ScaffoldMixin):
             nx, ny = x + dd * math.cos(mid), y + dd * math.sin(mid)
             if self._collides(nx, ny):
                 self._x, self._y = self._contact_point(x, y, nx, ny)
-                self._h = h + dh / 2.0
+                self._h = (h + dh / 2.0 + math.pi) % (2.0 * math.pi) - math.pi
                 if not self._touching:
                     self._collisions += 1
                 self._touching = True
