@@ -359,6 +359,18 @@ def test_state_round_trip_continues_identically() -> None:
     assert copy.matrices_bytes() == net.matrices_bytes()
 
 
+def test_copy_is_independent_and_learns_like_the_original() -> None:
+    net = mirror_net()
+    random_session(net, 15, 500)
+    twin = net.copy()
+    assert random_session(twin, 16, 800) == random_session(net, 16, 800)
+    assert twin.matrices_bytes() == net.matrices_bytes()
+    assert twin.to_state() == net.to_state()
+    before = net.matrices_digest()
+    random_session(twin, 17, 800)
+    assert net.matrices_digest() == before != twin.matrices_digest()
+
+
 def test_advance_idle_equals_ticking_even_during_recall() -> None:
     lessons = random_sequences(np.random.default_rng(9), 4)
     net = action_net(4)

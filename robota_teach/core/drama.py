@@ -398,7 +398,17 @@ class Drama:
         return drama_io.list_connections(self, min_cf, limit)
 
     def copy(self) -> Drama:
-        return _copy.deepcopy(self)
+        """An independent copy (matrices, traces and clock)."""
+        twin = _copy.copy(self)
+        twin._slots = self._slots.copy()
+        twin._tp, twin._cf, twin._tp_alt, twin._cf_alt = twin._slots
+        twin._fixed, twin._blocked = self._fixed.copy(), self._blocked.copy()
+        twin._input_tick, twin._excite_tick = dict(self._input_tick), dict(self._excite_tick)
+        twin._sched, twin._fixed_out = dict(self._sched), dict(self._fixed_out)
+        return twin
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Drama:
+        return self.copy()
 
 
 def _stamp(trace: dict[int, int], units: Iterable[int], now: int) -> None:
