@@ -16,8 +16,8 @@ Public interface::
     net.to_state() -> dict; Drama.from_state(d); net.matrices_bytes(); net.matrices_digest()
     net.connections(min_cf=0.0, limit=None) -> list[Connection]; net.matrices(); net.copy()
 
-Units are addressed by index (int) or name (str) wherever a unit is expected, except in
-``tick``/``retrieve`` whose ``inputs`` are indices (use ``tick_named`` for names).
+Units are addressed by index (int) or name (str) wherever a unit is expected; ``tick`` is
+typed for indices and returns indices (``tick_named`` takes and returns names).
 
 The state of a tick: each unit has an *input trace* (the tick of its last external input) and
 an *excitation* (the tick it was last activated by the network). Its activation is
