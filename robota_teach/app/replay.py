@@ -60,21 +60,33 @@ def replay(store: EventStore, session: str, verify: bool = True,
 
 
 def first_divergence(stored: Sequence[StoredEvent], regenerated: Sequence[NewEvent]) -> str | None:
-    """Name the first stored event the regenerated ones disagree with, or None."""
-    for old, new in zip(stored, regenerated, strict=False):
-        where = f"position {old.position} ({old.event_type}, version {old.version})"
-        if old.event_type != new.event.event_type:
-            return f"{where}: field 'type': stored {old.event_type!r}, regenerated " \
-                   f"{new.event.event_type!r}"
-        if old.tick != new.tick:
-            return f"{where}: field 'tick': stored {old.tick}, regenerated {new.tick}"
-        old_text, new_text = encode(old.event), encode(new.event)
-        if old_text != new_text:
-            name, a, b = _first_field(json.loads(old_text), json.loads(new_text))
-            return f"{where}: field {name!r}: stored {a}, regenerated {b}"
+    """Name the first stored event the regenerated ones disagree with, or None.
+
+    A tampered command regenerates as itself, so its first consequence is what differs; the
+    message therefore also names the event just before the divergence.
+    """
+    for n, (old, new) in enumerate(zip(stored, regenerated, strict=False)):
+        problem = _mismatch(old, new)
+        if problem:
+            where = f"position {old.position} ({old.event_type}, version {old.version})"
+            before = (f"; the event before it is position {stored[n - 1].position} "
+                      f"({stored[n - 1].event_type})") if n else ""
+            return f"{where}: {problem}{before}"
     if len(stored) != len(regenerated):
         return (f"stored {len(stored)} events, regenerated {len(regenerated)}: the first "
                 f"{min(len(stored), len(regenerated))} agree")
+    return None
+
+
+def _mismatch(old: StoredEvent, new: NewEvent) -> str | None:
+    if old.event_type != new.event.event_type:
+        return f"field 'type': stored {old.event_type!r}, regenerated {new.event.event_type!r}"
+    if old.tick != new.tick:
+        return f"field 'tick': stored {old.tick}, regenerated {new.tick}"
+    old_text, new_text = encode(old.event), encode(new.event)
+    if old_text != new_text:
+        name, a, b = _first_field(json.loads(old_text), json.loads(new_text))
+        return f"field {name!r}: stored {a}, regenerated {b}"
     return None
 
 
