@@ -232,3 +232,18 @@ def test_feature_names_are_checked() -> None:
         MemoryTable(["a", "a"])
     with pytest.raises(ValidationError):
         MemoryTable([])
+
+
+def test_piles_of_identical_states_are_all_neighbours() -> None:
+    rng = np.random.default_rng(9)
+    states = rng.integers(0, 2, (3000, 4)).astype(float)
+    labels = [["l", "r"][int(v)] for v in (states[:, 0] + rng.integers(0, 2, 3000)) % 2]
+    table = MemoryTable(["a", "b", "c", "d"])
+    table.add_many(states, labels)
+    query = [1.0, 0.0, 1.0, 1.0]
+    same = np.flatnonzero((states == query).all(axis=1))
+    level = table.neighbours(query, k=1)
+    assert [n.index for n in level] == same.tolist()
+    votes = {label: sum(labels[i] == label for i in same) for label in ("l", "r")}
+    explanation = table.explain(query, k=1)
+    assert explanation.votes == {key: value for key, value in votes.items() if value}

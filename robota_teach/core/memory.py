@@ -15,10 +15,9 @@ from typing import Any
 import numpy as np
 
 from robota_teach.core.errors import ValidationError
-from robota_teach.core.memory_search import Level, Snapshot, Vote, vote
+from robota_teach.core.memory_search import Level, Snapshot, count_votes, vote
 from robota_teach.core.memory_stats import (
     DEFAULT_BINS,
-    EPSILON,
     FeatureCounts,
     entropy_of,
     gain_and_ratio,
@@ -172,7 +171,7 @@ class MemoryTable:
         all_levels = snap.levels(queries, use_k + 1)
         totals = snap.class_totals
         return [
-            self._classes[vote(levels, use_k, snap.class_of_row, totals).winner]
+            self._classes[vote(levels, use_k, snap.point_counts, totals).winner]
             for levels in all_levels
         ]
 
@@ -180,12 +179,15 @@ class MemoryTable:
         """The rows of the k nearest distance levels, nearest level first, by row index."""
         query = self._check_queries([x])
         use_k = self._query_k(k)
-        levels = self._fitted().levels(query, use_k)[0]
-        return [
-            Neighbour(int(i), self._row(int(i)), self._row_labels[int(i)], float(d), number)
-            for number, level in enumerate(levels, start=1)
-            for i, d in zip(level.rows, level.distances, strict=True)
-        ]
+        snap = self._fitted()
+        found = []
+        for number, level in enumerate(snap.levels(query, use_k)[0], start=1):
+            rows, distances = snap.members(level)
+            found += [
+                Neighbour(int(i), self._row(int(i)), self._row_labels[int(i)], float(d), number)
+                for i, d in zip(rows, distances, strict=True)
+            ]
+        return found
 
     def explain(self, x: Sequence[float], k: int | None = None) -> Explanation:
         """The label chosen for x, with the levels that voted and each feature's part."""
@@ -193,12 +195,12 @@ class MemoryTable:
         use_k = self._query_k(k)
         snap = self._fitted()
         levels = snap.levels(query, use_k + 1)[0]
-        result = vote(levels, use_k, snap.class_of_row, snap.class_totals)
+        result = vote(levels, use_k, snap.point_counts, snap.class_totals)
         voting = levels[: use_k + 1] if result.tie_break == "k+1 levels" else levels[:use_k]
         return Explanation(
             label=self._classes[result.winner],
             k=use_k,
-            votes=self._votes(voting, result),
+            votes=self._votes(snap, voting),
             tie_break=result.tie_break,
             levels=tuple(
                 self._explain_level(snap, query[0], level, number)
@@ -256,28 +258,26 @@ class MemoryTable:
             gains.append(gain)
             ratios.append(ratio)
             ranges.append(high - low)
-        range_array = np.asarray(ranges, dtype=float)
-        return Snapshot(
+        return Snapshot.build(
             rows=self._data[: self._n],
             class_of_row=self._class_of_row[: self._n],
             class_totals=totals,
             weights=np.asarray(gains, dtype=float),
-            ranges=range_array,
-            overlap=np.abs(range_array) < EPSILON,
+            ranges=np.asarray(ranges, dtype=float),
             permutation=timbl_permutation(ratios, [c.n_distinct for c in self._counts]),
         )
 
     def _row(self, index: int) -> tuple[float, ...]:
         return tuple(self._data[index].tolist())
 
-    def _votes(self, levels: list[Level], result: Vote) -> dict[str, int]:
-        members = np.concatenate([level.rows for level in levels])
-        counts = np.bincount(self._class_of_row[members], minlength=len(self._classes))
+    def _votes(self, snap: Snapshot, levels: list[Level]) -> dict[str, int]:
+        counts = count_votes(levels, snap.point_counts, len(self._classes))
         return {self._classes[c]: int(counts[c]) for c in np.flatnonzero(counts)}
 
     def _explain_level(
         self, snap: Snapshot, query: np.ndarray, level: Level, number: int
     ) -> ExplainedLevel:
+        indices, distances = snap.members(level)
         rows = tuple(
             ExplainedRow(
                 index=int(i),
@@ -286,7 +286,7 @@ class MemoryTable:
                 distance=float(d),
                 contributions=tuple(snap.contributions(query, self._data[int(i)])),
             )
-            for i, d in zip(level.rows, level.distances, strict=True)
+            for i, d in zip(indices, distances, strict=True)
         )
         return ExplainedLevel(level=number, distance=level.distance, rows=rows)
 

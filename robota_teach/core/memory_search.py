@@ -3,8 +3,10 @@
 Distances are computed with TiMBL's own arithmetic: for each feature, in the instance-tree
 order, ``|(x - s) / range| * w`` is added to a running sum (features whose range is below
 DBL_EPSILON use the overlap metric instead: ``w`` if the values differ, else 0). Rows whose
-distances differ by less than DBL_EPSILON form one *level*. A scikit-learn KD-tree over the rows
-scaled by ``w / range`` (Manhattan) proposes candidates; a candidate set is only used when it
+distances differ by less than DBL_EPSILON form one *level*. Identical rows are searched once, as
+one *point* with class counts (as TiMBL's instance tree stores them), so big piles of equal
+states cost no more than one. A scikit-learn KD-tree over the points scaled by ``w / range``
+(Manhattan) proposes candidates; a candidate set is only used when it
 provably holds every row of the levels asked for, otherwise the search widens and finally falls
 back to brute force.
 """
@@ -31,10 +33,10 @@ _RELATIVE_MARGIN = 1e-9
 
 @dataclass(frozen=True)
 class Level:
-    """One distance level: the rows (ascending index) at that distance."""
+    """One distance level: the distinct points (ascending id) at that distance."""
 
     distance: float
-    rows: np.ndarray
+    points: np.ndarray
     distances: np.ndarray
 
 
@@ -42,8 +44,10 @@ class Level:
 class Snapshot:
     """What a query needs, frozen at one table version."""
 
-    rows: np.ndarray
-    class_of_row: np.ndarray
+    points: np.ndarray  # distinct rows (U, F)
+    point_counts: np.ndarray  # class counts of each point (U, C)
+    member_order: np.ndarray  # row indices grouped by point, ascending within a point
+    member_start: np.ndarray  # point p's rows are member_order[start[p]:start[p + 1]]
     class_totals: np.ndarray
     weights: np.ndarray
     ranges: np.ndarray
@@ -51,6 +55,45 @@ class Snapshot:
     permutation: list[int]
     _tree: NearestNeighbors | None = None
     _scale: np.ndarray | None = None
+
+    @classmethod
+    def build(
+        cls,
+        rows: np.ndarray,
+        class_of_row: np.ndarray,
+        class_totals: np.ndarray,
+        weights: np.ndarray,
+        ranges: np.ndarray,
+        permutation: list[int],
+    ) -> Snapshot:
+        points, inverse = np.unique(rows, axis=0, return_inverse=True)
+        inverse = inverse.ravel()
+        counts = np.zeros((len(points), len(class_totals)), dtype=np.int64)
+        np.add.at(counts, (inverse, class_of_row), 1)
+        order = np.argsort(inverse, kind="stable")
+        start = np.searchsorted(inverse[order], np.arange(len(points) + 1))
+        return cls(
+            points=points,
+            point_counts=counts,
+            member_order=order,
+            member_start=start,
+            class_totals=class_totals,
+            weights=weights,
+            ranges=ranges,
+            overlap=np.abs(ranges) < EPSILON,
+            permutation=permutation,
+        )
+
+    def members(self, level: Level) -> tuple[np.ndarray, np.ndarray]:
+        """The table rows of a level (ascending index) and their distances."""
+        parts = [
+            self.member_order[self.member_start[p] : self.member_start[p + 1]] for p in level.points
+        ]
+        sizes = [len(part) for part in parts]
+        rows = np.concatenate(parts)
+        distances = np.repeat(level.distances, sizes)
+        order = np.argsort(rows, kind="stable")
+        return rows[order], distances[order]
 
     def exact_distances(self, query: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """TiMBL distances from one query (F,) to rows (..., F), summed in tree order."""
@@ -80,22 +123,22 @@ class Snapshot:
             scale = np.where(self.overlap, 0.0, np.maximum(self.weights, 0.0) / safe_ranges)
             self._scale = scale
             self._tree = NearestNeighbors(algorithm="kd_tree", metric="manhattan")
-            self._tree.fit(self.rows * scale)
+            self._tree.fit(self.points * scale)
         return self._tree
 
     def levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
         """The first ``n_levels`` distance levels of each query (fewer if the table has fewer)."""
-        n = len(self.rows)
+        n = len(self.points)
         if n <= BRUTE_FORCE_ROWS or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE):
             return self._brute_levels(queries, n_levels)
         return self._tree_levels(queries, n_levels)
 
     def _brute_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
-        chunk = max(1, _BRUTE_CHUNK_CELLS // max(1, len(self.rows)))
+        chunk = max(1, _BRUTE_CHUNK_CELLS // max(1, len(self.points)))
         found: list[list[Level]] = []
         for start in range(0, len(queries), chunk):
             block = queries[start : start + chunk]
-            distances = self.exact_distances(block[:, None, :], self.rows[None, :, :])
+            distances = self.exact_distances(block[:, None, :], self.points[None, :, :])
             found.extend(levels_of(row, n_levels) for row in distances)
         return found
 
@@ -103,27 +146,38 @@ class Snapshot:
         tree = self.tree()
         assert self._scale is not None
         scaled = queries * self._scale
-        n = len(self.rows)
+        n = len(self.points)
         take = min(n, max(_FIRST_CANDIDATES, 4 * n_levels))
         results: list[list[Level] | None] = [None] * len(queries)
         pending = np.arange(len(queries))
         while len(pending) and take < n // 4:
             approx, index = tree.kneighbors(scaled[pending], n_neighbors=take)
-            exact = self.exact_distances(queries[pending][:, None, :], self.rows[index])
+            exact = self.exact_distances(queries[pending][:, None, :], self.points[index])
             still = []
             for row, q in enumerate(pending):
                 found = group_levels(index[row], exact[row], n_levels)
                 last = found[-1].distance
                 margin = _RELATIVE_MARGIN * abs(last) + 4 * EPSILON
-                if len(found) == n_levels and approx[row, -1] > last + margin:
-                    results[q] = found
-                else:
+                if len(found) < n_levels:
                     still.append(q)
+                elif approx[row, -1] > last + margin:
+                    results[q] = found
+                else:  # the last level may go on past the candidates: take all within reach
+                    results[q] = self._within(queries[q], scaled[q], last + 2 * margin, n_levels)
             pending = np.asarray(still, dtype=np.int64)
             take *= 4
         for q, levels in zip(pending, self._brute_levels(queries[pending], n_levels), strict=True):
             results[q] = levels
         return [found for found in results if found is not None]
+
+    def _within(
+        self, query: np.ndarray, scaled: np.ndarray, radius: float, n_levels: int
+    ) -> list[Level]:
+        """Levels from every row whose tree distance is within radius (it never exceeds the
+        exact distance by more than rounding, so no row of the levels is missed)."""
+        index = self.tree().radius_neighbors(scaled[None, :], radius=radius)[1][0]
+        index = np.asarray(index, dtype=np.int64)
+        return group_levels(index, self.exact_distances(query, self.points[index]), n_levels)
 
 
 def levels_of(distances: np.ndarray, n_levels: int) -> list[Level]:
@@ -142,7 +196,8 @@ def levels_of(distances: np.ndarray, n_levels: int) -> list[Level]:
 
 
 def group_levels(candidates: np.ndarray, distances: np.ndarray, n_levels: int) -> list[Level]:
-    """Split candidates into TiMBL levels: a level holds rows within DBL_EPSILON of its first."""
+    """Split candidate points into TiMBL levels: a level holds the points within DBL_EPSILON of
+    its nearest one."""
     order = np.lexsort((candidates, distances))
     sorted_d = distances[order]
     sorted_rows = candidates[order]
@@ -160,7 +215,7 @@ def group_levels(candidates: np.ndarray, distances: np.ndarray, n_levels: int) -
         levels.append(
             Level(
                 distance=float(first),
-                rows=sorted_rows[start:end][members],
+                points=sorted_rows[start:end][members],
                 distances=sorted_d[start:end][members],
             )
         )
@@ -177,16 +232,16 @@ class Vote:
     tie_break: str | None  # None, "k+1 levels", "table frequency" or "first seen"
 
 
-def vote(levels: list[Level], k: int, class_of_row: np.ndarray, totals: np.ndarray) -> Vote:
+def vote(levels: list[Level], k: int, point_counts: np.ndarray, totals: np.ndarray) -> Vote:
     """Majority over the first k levels; a tie is re-voted over k+1 levels, and if that is
     still tied the k-level winner stands: the tied class most frequent in the table, then the
     one seen first."""
     n_classes = len(totals)
-    counts = _count(levels[:k], class_of_row, n_classes)
+    counts = count_votes(levels[:k], point_counts, n_classes)
     winner, tied = _best(counts, totals)
     if len(tied) == 1:
         return Vote(winner, counts, None)
-    wider = _count(levels[: k + 1], class_of_row, n_classes)
+    wider = count_votes(levels[: k + 1], point_counts, n_classes)
     wider_winner, wider_tied = _best(wider, totals)
     if len(wider_tied) == 1:
         return Vote(wider_winner, counts, "k+1 levels")
@@ -195,11 +250,12 @@ def vote(levels: list[Level], k: int, class_of_row: np.ndarray, totals: np.ndarr
     return Vote(winner, counts, "table frequency" if by_frequency else "first seen")
 
 
-def _count(levels: list[Level], class_of_row: np.ndarray, n_classes: int) -> np.ndarray:
+def count_votes(levels: list[Level], point_counts: np.ndarray, n_classes: int) -> np.ndarray:
+    """Class counts of all rows in the given levels."""
     if not levels:
         return np.zeros(n_classes, dtype=np.int64)
-    members = np.concatenate([level.rows for level in levels])
-    return np.bincount(class_of_row[members], minlength=n_classes)
+    members = np.concatenate([level.points for level in levels])
+    return point_counts[members].sum(axis=0)
 
 
 def _best(counts: np.ndarray, totals: np.ndarray) -> tuple[int, np.ndarray]:
