@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from robota_teach.app.database import projections_of
 from robota_teach.app.lessons import find_lesson, robot_module
 from robota_teach.core.errors import NotFoundError
 from robota_teach.storage.store import EventStore
@@ -86,11 +87,9 @@ def run_experiment(store: EventStore, experiment: Experiment,
     module = robot_module(header.robot)
     name = session_name(experiment)
     reused = _exists(store, name)
-    if reused:
-        effort = module.teaching_effort(store, name)
-    else:
-        report = module.run_lesson(store, header.path, name, None, progress=None)
-        effort = report.get("totals") or report.get("effort") or {}
+    if not reused:
+        module.run_lesson(store, header.path, name, None, progress=None)
+    effort = teaching_effort(store, name, header.robot)
     if header.robot == "khepera":
         evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
         run = module.run(store, name, None, None, experiment.seed, 400, None)
@@ -98,6 +97,22 @@ def run_experiment(store: EventStore, experiment: Experiment,
         evaluation = module.evaluate(store, name)
         run = module.run(store, name, experiment.trigger, None)
     return ExperimentResult(experiment, name, header.robot, reused, effort, evaluation, run)
+
+
+def teaching_effort(store: EventStore, session: str, robot: str) -> dict[str, Any]:
+    """The effort a session's teaching took, read back from its memory or its events."""
+    if robot == "khepera":
+        state, _ = projections_of(store).state_at(session)
+        effort = state.hierarchy.effort_dict()
+        totals = {key: sum(e[key] for e in effort.values())
+                  for key in ("episodes", "moulding_steps", "scaffolds")}
+        return {"competences": len(effort), **totals}
+    completed = [e.event for e in store.read_stream(session) if e.event_type == "LessonCompleted"]
+    if not completed:
+        return {}
+    effort = dict(completed[-1].effort)  # type: ignore[attr-defined]
+    keep = ("demonstrations", "key_presses", "max_trials_per_item", "seconds")
+    return {key: effort[key] for key in keep if key in effort}
 
 
 def _exists(store: EventStore, name: str) -> bool:
