@@ -13,8 +13,10 @@ from typing import Annotated, Any
 import typer
 from rich.table import Table
 
+from robota_teach.app import drama_memory
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.core.errors import ValidationError
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
 SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
@@ -97,16 +99,19 @@ def wait(ctx: typer.Context, session: SessionArg,
 @drama_app.command("show")
 def drama_show(
     ctx: typer.Context, session: SessionArg,
+    at: Annotated[int | None, typer.Option("--at", min=0, help="As it was at this position.")]
+    = None,
     limit: Annotated[int, typer.Option("--limit", min=1, help="How many to list.")] = 20,
     plot: Annotated[Path | None, typer.Option("--plot", help="Heatmap of cf to a PNG.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
     """The strongest connections of the session's network, by unit name, with tp and cf."""
-    result = _app().drama_show(get_store(ctx, create=False), session, limit, plot)
+    result = drama_memory.show(get_store(ctx, create=False), session, at, limit, plot)
     if as_json:
         print_json(result)
         return
-    table = Table("source", "target", "tp", "cf", "delay (ticks)", "fixed")
+    table = Table("source", "target", "tp", "cf", "delay (ticks)", "fixed",
+                  title=f"{session} at position {result['at']}")
     for c in result["strongest"]:
         table.add_row(c["src"], c["dst"], f"{c['tp']:.4f}", f"{c['cf']:g}",
                       f"{c['delay_ticks']:g}", "yes" if c["fixed"] else "")
@@ -116,6 +121,45 @@ def drama_show(
                   f"erased modality pairs: {erased}")
     if "plot" in result:
         console.print(f"heatmap written to {result['plot']}")
+
+
+@drama_app.command("diff")
+def drama_diff(
+    ctx: typer.Context,
+    session: SessionArg,
+    other: Annotated[str | None, typer.Argument(help="A second session to compare with.")]
+    = None,
+    from_position: Annotated[int | None, typer.Option("--from", min=0)] = None,
+    to_position: Annotated[int | None, typer.Option("--to", min=0)] = None,
+    tolerance: Annotated[float, typer.Option("--tolerance", min=0.0,
+                                             help="Ignore tp/cf changes up to this.")] = 1e-9,
+    as_json: JsonFlag = False,
+) -> None:
+    """Connections gained, lost, or changed in tp or cf: between positions or sessions.
+
+    Forms: `drama diff SESSION --from POS --to POS`, or `drama diff SESSION_A SESSION_B`.
+    """
+    store = get_store(ctx, create=False)
+    if other is None:
+        if from_position is None or to_position is None:
+            raise ValidationError("use: drama diff SESSION --from POS --to POS, or two sessions")
+        data = drama_memory.diff_positions(store, session, from_position, to_position, tolerance)
+    else:
+        if from_position is not None or to_position is not None:
+            raise ValidationError("--from/--to compare positions of one session, not two")
+        data = drama_memory.diff_sessions(store, session, other, tolerance)
+    if as_json:
+        print_json(data)
+        return
+    if drama_memory.is_empty(data):
+        console.print("no difference")
+        return
+    for key, sign in (("gained", "+"), ("lost", "-")):
+        for c in data[key]:
+            console.print(f"{sign} {c['src']} -> {c['dst']}: tp {c['tp']:.4f}, cf {c['cf']:g}")
+    for c in data["changed"]:
+        console.print(f"~ {c['src']} -> {c['dst']}: tp {c['tp']['from']:.4f} -> "
+                      f"{c['tp']['to']:.4f}, cf {c['cf']['from']:g} -> {c['cf']['to']:g}")
 
 
 @drama_app.command("erase")

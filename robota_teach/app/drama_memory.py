@@ -1,0 +1,91 @@
+"""Inspecting a Robota's DRAMA network as a projection: at any position, and diffs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from robota_teach.app.database import projections_of
+from robota_teach.app.robota_memory import network_of
+from robota_teach.core.drama import Drama
+from robota_teach.core.errors import ValidationError
+from robota_teach.storage.store import EventStore
+
+TOLERANCE = 1e-9
+
+
+def network_at(store: EventStore, session: str, at: int | None = None) -> tuple[Drama, int]:
+    info = store.get_session(session)
+    if info.robot != "robota":
+        raise ValidationError(
+            f"session {session!r} is a {info.robot} session; DRAMA is Robota's network "
+            "(use `memory show` for a Khepera)"
+        )
+    state, position = projections_of(store).state_at(session, at)
+    if state.driver is None:
+        raise ValidationError(f"session {session!r} has no network at position {position}")
+    return network_of(state), position
+
+
+def show(store: EventStore, session: str, at: int | None = None, limit: int = 20,
+         plot: Path | None = None) -> dict[str, Any]:
+    net, position = network_at(store, session, at)
+    conns = sorted(net.connections(), key=lambda c: (-c.cf, c.src, c.dst))
+    result: dict[str, Any] = {
+        "session": session, "at": position, "units": len(net.units),
+        "connections": len(conns), "erased": [list(p) for p in net.erased_pairs],
+        "strongest": [_connection(c) for c in conns[:limit]],
+    }
+    if plot is not None:
+        from robota_teach.sim.robota.plots import plot_heatmap
+
+        _tp, cf, _fixed = net.matrices()
+        plot_heatmap(plot, list(net.units), cf,
+                     f"DRAMA confidence factors of {session} at position {position}")
+        result["plot"] = str(plot)
+    return result
+
+
+def diff_networks(a: Drama, b: Drama, tolerance: float = TOLERANCE) -> dict[str, Any]:
+    """Connections gained, lost, and changed in tp or cf by more than ``tolerance``."""
+    before = {(c.src, c.dst): c for c in a.connections()}
+    after = {(c.src, c.dst): c for c in b.connections()}
+    changed = []
+    for key in sorted(before.keys() & after.keys()):
+        x, y = before[key], after[key]
+        if abs(x.tp - y.tp) > tolerance or abs(x.cf - y.cf) > tolerance or x.fixed != y.fixed:
+            changed.append({"src": key[0], "dst": key[1], "tp": {"from": x.tp, "to": y.tp},
+                            "cf": {"from": x.cf, "to": y.cf}})
+    return {
+        "gained": [_connection(after[k]) for k in sorted(after.keys() - before.keys())],
+        "lost": [_connection(before[k]) for k in sorted(before.keys() - after.keys())],
+        "changed": changed,
+        "units": {"only_from": sorted(set(a.units) - set(b.units)),
+                  "only_to": sorted(set(b.units) - set(a.units))},
+        "tolerance": tolerance,
+    }
+
+
+def is_empty(diff: dict[str, Any]) -> bool:
+    return not (diff["gained"] or diff["lost"] or diff["changed"]
+                or diff["units"]["only_from"] or diff["units"]["only_to"])
+
+
+def diff_positions(store: EventStore, session: str, from_position: int, to_position: int,
+                   tolerance: float = TOLERANCE) -> dict[str, Any]:
+    a, _ = network_at(store, session, from_position)
+    b, _ = network_at(store, session, to_position)
+    return {"session": session, "from": from_position, "to": to_position,
+            **diff_networks(a, b, tolerance)}
+
+
+def diff_sessions(store: EventStore, session_a: str, session_b: str,
+                  tolerance: float = TOLERANCE) -> dict[str, Any]:
+    a, _ = network_at(store, session_a)
+    b, _ = network_at(store, session_b)
+    return {"from": session_a, "to": session_b, **diff_networks(a, b, tolerance)}
+
+
+def _connection(c: Any) -> dict[str, Any]:
+    return {"src": c.src, "dst": c.dst, "tp": c.tp, "cf": c.cf,
+            "delay_ticks": round(c.delay, 3), "fixed": c.fixed}
