@@ -25,8 +25,8 @@ from robota_teach.sim.khepera import (
     random_world,
 )
 from robota_teach.sim.khepera import body as B
+from robota_teach.sim.khepera.camera import CameraFrame
 from robota_teach.sim.khepera.perception import state_features
-from robota_teach.sim.khepera.sensors import CameraFrame
 
 F = {name: i for i, name in enumerate(STATE_FEATURES)}
 

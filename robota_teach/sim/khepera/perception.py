@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 
 from robota_teach.sim.khepera import body as B
-from robota_teach.sim.khepera.sensors import CameraFrame
+from robota_teach.sim.khepera.camera import CameraFrame
 
 PRIMITIVES = ("forward", "backward", "turn_right", "turn_left",
               "raise_arm", "lower_arm", "open_gripper", "close_gripper")

@@ -1,4 +1,4 @@
-"""Raw sensor models: IR proximity, IR ambient light, the K213 linear camera.
+"""Raw sensor models: IR proximity and IR ambient light (the K213 camera is in camera.py).
 
 Written with scalar ``math`` on purpose: for eight sensors and a handful of shapes it is several
 times faster than numpy, and the simulator must run well over 20,000 steps a second. Noise comes
@@ -12,8 +12,6 @@ Geometry arguments: ``boxes`` are ``(x0, y0, x1, y1)``, ``circles`` are ``(cx, c
 from __future__ import annotations
 
 import math
-
-import numpy as np
 
 from robota_teach.sim.khepera import body as B
 
@@ -32,9 +30,6 @@ _COS_SPREAD, _SIN_SPREAD = math.cos(_SPREAD), math.sin(_SPREAD)
 _IR_B, _IR_CC = -2.0 * B.IR_X0, B.IR_C
 _TAN_SPREAD, _SEC_SPREAD = math.tan(_SPREAD), 1.0 / math.cos(_SPREAD)
 _NOISE_ABS, _NOISE_REL, _IR_MAX = B.IR_NOISE_ABS, B.IR_NOISE_REL, B.IR_MAX
-_NPIX = B.CAMERA_PIXELS
-_HALF_FOV = B.CAMERA_FOV / 2.0
-_PER_RADIAN = 1.0 / B.PIXEL_ANGLE
 
 
 def ir_response(distance: float) -> float:
@@ -96,31 +91,67 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
                 if _in_cone(c[0] - sx, c[1] - sy, ax, ay, c[2]):
                     sensor_circles.append(c)
         total = 0.0
-        if east or west or north or south or sensor_boxes or sensor_circles:
+        if sensor_boxes or sensor_circles:
+            total = _shape_rays(sx, sy, ch, sh, rays, east, west, north, south, width, height,
+                                sensor_boxes, sensor_circles)
+        elif east or west or north or south:
+            # Walls only: work out just the ray components towards the walls in reach.
+            ew = east or west
+            ns = north or south
             for rx, ry, w in rays:
-                dx = ch * rx - sh * ry
-                dy = sh * rx + ch * ry
                 d = rng_
-                if east and dx > 1e-12:
-                    t = (width - sx) / dx
-                    d = t if t < d else d
-                elif west and dx < -1e-12:
-                    t = -sx / dx
-                    d = t if t < d else d
-                if north and dy > 1e-12:
-                    t = (height - sy) / dy
-                    d = t if t < d else d
-                elif south and dy < -1e-12:
-                    t = -sy / dy
-                    d = t if t < d else d
-                if sensor_boxes or sensor_circles:
-                    d = _cast_shapes(sx, sy, dx, dy, d, sensor_boxes, sensor_circles)
+                if ew:
+                    dx = ch * rx - sh * ry
+                    if east and dx > 1e-12:
+                        t = (width - sx) / dx
+                        d = t if t < d else d
+                    elif west and dx < -1e-12:
+                        t = -sx / dx
+                        d = t if t < d else d
+                if ns:
+                    dy = sh * rx + ch * ry
+                    if north and dy > 1e-12:
+                        t = (height - sy) / dy
+                        d = t if t < d else d
+                    elif south and dy < -1e-12:
+                        t = -sy / dy
+                        d = t if t < d else d
                 if d < rng_:
-                    d = d if d > 0.0 else 0.0
                     total += w * _IR_NUM / (d * d + _IR_B * d + _IR_CC)
         v = total + nz * (_NOISE_ABS + _NOISE_REL * total)
         out.append(0 if v <= 0.0 else (_IR_MAX if v >= _IR_MAX else int(v + 0.5)))
     return out, ni + 8
+
+
+def _shape_rays(sx: float, sy: float, ch: float, sh: float,
+                rays: tuple[tuple[float, float, float], ...],
+                east: bool, west: bool, north: bool, south: bool, width: float, height: float,
+                boxes: list[tuple[float, float, float, float]],
+                circles: list[tuple[float, float, float]]) -> float:
+    """Noiseless reading of one sensor whose rays may meet shapes as well as walls."""
+    total = 0.0
+    rng_ = B.IR_RANGE
+    for rx, ry, w in rays:
+        dx = ch * rx - sh * ry
+        dy = sh * rx + ch * ry
+        d = rng_
+        if east and dx > 1e-12:
+            t = (width - sx) / dx
+            d = t if t < d else d
+        elif west and dx < -1e-12:
+            t = -sx / dx
+            d = t if t < d else d
+        if north and dy > 1e-12:
+            t = (height - sy) / dy
+            d = t if t < d else d
+        elif south and dy < -1e-12:
+            t = -sy / dy
+            d = t if t < d else d
+        d = _cast_shapes(sx, sy, dx, dy, d, boxes, circles)
+        if d < rng_:
+            d = d if d > 0.0 else 0.0
+            total += w * _IR_NUM / (d * d + _IR_B * d + _IR_CC)
+    return total
 
 
 def _in_cone(ox: float, oy: float, ax: float, ay: float, r: float) -> bool:
@@ -188,34 +219,6 @@ def _cast_shapes(sx: float, sy: float, dx: float, dy: float, best: float,
     return best
 
 
-def _ray_box(sx: float, sy: float, dx: float, dy: float,
-             x0: float, y0: float, x1: float, y1: float) -> float:
-    """Slab test: distance to an axis-aligned box along a unit ray (inf if missed)."""
-    if dx > 1e-12 or dx < -1e-12:
-        tn = (x0 - sx) / dx
-        tf = (x1 - sx) / dx
-        if tn > tf:
-            tn, tf = tf, tn
-    elif x0 <= sx <= x1:
-        tn, tf = -_INF, _INF
-    else:
-        return _INF
-    if dy > 1e-12 or dy < -1e-12:
-        ta = (y0 - sy) / dy
-        tb = (y1 - sy) / dy
-        if ta > tb:
-            ta, tb = tb, ta
-        if ta > tn:
-            tn = ta
-        if tb < tf:
-            tf = tb
-    elif not y0 <= sy <= y1:
-        return _INF
-    if tf < 0.0 or tn > tf:
-        return _INF
-    return tn if tn > 0.0 else 0.0
-
-
 def ambient(x: float, y: float, ch: float, sh: float, lamp: tuple[float, float] | None,
             lamp_on: bool, noise: list[float], ni: int) -> tuple[list[int], int]:
     """Eight ambient readings: about 500 in the dark, down to about 50 facing a close lamp."""
@@ -241,120 +244,3 @@ def ambient(x: float, y: float, ch: float, sh: float, lamp: tuple[float, float] 
              + noise[ni + k] * B.AMBIENT_NOISE)
         out.append(0 if v <= 0.0 else int(v + 0.5))
     return out, ni + 8
-
-
-class CameraFrame:
-    """One K213 image: 64 grey levels 0..255, pixel 0 at the left edge (+18 degrees).
-
-    Kept as noiseless base levels plus the noise it will add, and only turned into pixels when
-    read: while nothing is in view every base level is the background, so the darkest pixel
-    follows from the smallest noise value alone, with exactly the same result. Levels are
-    rounded half up and clamped to 0..255.
-    """
-
-    __slots__ = ("_base", "_noise", "_block", "_at", "_bytes")
-
-    def __init__(self, base: list[float] | None, noise: list[float], block: np.ndarray,
-                 at: int) -> None:
-        self._base = base
-        self._noise = noise  # the same normals as ``block``, as a list for scalar reads
-        self._block = block
-        self._at = at
-        self._bytes: bytes | None = None
-
-    def pixel_bytes(self) -> bytes:
-        """The 64 pixels as bytes (one grey level each)."""
-        if self._bytes is None:
-            v = self._block[self._at:self._at + _NPIX] * B.CAMERA_NOISE
-            v += _BACKGROUND_HALF if self._base is None else self._base
-            if self._base is not None:
-                v += 0.5
-            np.clip(v, 0.0, 255.5, out=v)
-            self._bytes = v.astype(np.uint8).tobytes()  # truncation: rounds half up
-        return self._bytes
-
-    def pixels(self) -> list[int]:
-        return list(self.pixel_bytes())
-
-    def darkest(self) -> int:
-        if self._base is None and self._bytes is None:
-            at = self._at
-            low = min(self._noise[at:at + _NPIX]) * B.CAMERA_NOISE + (B.GREY_BACKGROUND + 0.5)
-            return 0 if low < 0.0 else (255 if low >= 255.0 else int(low))
-        return min(self.pixel_bytes())
-
-
-_BACKGROUND_HALF = np.full(B.CAMERA_PIXELS, B.GREY_BACKGROUND + 0.5)
-
-
-def camera(x: float, y: float, ch: float, sh: float,
-           containers: list[tuple[float, float, tuple[int, ...]]],
-           boxes: list[tuple[float, float, float, float]],
-           noise: list[float], block: np.ndarray, ni: int) -> tuple[CameraFrame, int]:
-    """Render the containers in view (white drums with dark bars) over a grey background."""
-    seen = []
-    for cx, cy, code in containers:
-        vx, vy = cx - x, cy - y
-        fwd = ch * vx + sh * vy
-        if fwd < 0.0:  # behind the robot: the view is only 36 degrees wide
-            continue
-        lat = -sh * vx + ch * vy
-        dist = math.sqrt(vx * vx + vy * vy)
-        half = math.asin(min(1.0, B.CONTAINER_RADIUS / dist))
-        bearing = math.atan2(lat, fwd)
-        if abs(bearing) - half < B.CAMERA_FOV / 2 and _clear(x, y, cx, cy, dist, containers,
-                                                              boxes):
-            seen.append((dist, bearing, half, code))
-    if not seen:
-        return CameraFrame(None, noise, block, ni), ni + B.CAMERA_PIXELS
-    base = [B.GREY_BACKGROUND] * B.CAMERA_PIXELS
-    for dist, bearing, half, code in sorted(seen, reverse=True):
-        _fill(base, bearing + half, bearing - half, B.GREY_CONTAINER)
-        face = max(dist - B.CONTAINER_RADIUS, 0.5)
-        units = sum(code) + len(code) - 1
-        u = units * B.BAR_UNIT / 2.0
-        for width in code:
-            u_end = u - width * B.BAR_UNIT
-            _fill(base, bearing + math.atan(u / face), bearing + math.atan(u_end / face),
-                  B.GREY_BAR)
-            u = u_end - B.BAR_UNIT
-    return CameraFrame(base, noise, block, ni), ni + B.CAMERA_PIXELS
-
-
-def _fill(base: list[float], left: float, right: float, grey: float) -> None:
-    """Paint the angular interval [right, left] (robot frame, + is left), by pixel coverage."""
-    p0 = (_HALF_FOV - left) * _PER_RADIAN
-    p1 = (_HALF_FOV - right) * _PER_RADIAN
-    if p1 <= 0.0 or p0 >= _NPIX or p1 <= p0:
-        return
-    i0 = int(p0) if p0 > 0.0 else 0
-    i1 = int(p1) if p1 < _NPIX else _NPIX - 1  # pixel holding the right edge
-    if i0 == i1:
-        base[i0] += (grey - base[i0]) * (min(p1, i0 + 1.0) - max(p0, float(i0)))
-        return
-    first = i0 + 1.0 - p0 if p0 > i0 else 1.0
-    base[i0] += (grey - base[i0]) * first
-    if i1 > i0 + 1:
-        base[i0 + 1:i1] = [grey] * (i1 - i0 - 1)
-    last = p1 - i1 if p1 < i1 + 1.0 else 1.0
-    base[i1] += (grey - base[i1]) * last
-
-
-def _clear(x: float, y: float, cx: float, cy: float, dist: float,
-           containers: list[tuple[float, float, tuple[int, ...]]],
-           boxes: list[tuple[float, float, float, float]]) -> bool:
-    """True when no obstacle box or nearer container blocks the line to a container's centre."""
-    dx, dy = (cx - x) / dist, (cy - y) / dist
-    reach = dist - B.CONTAINER_RADIUS
-    for x0, y0, x1, y1 in boxes:
-        if _ray_box(x, y, dx, dy, x0, y0, x1, y1) < reach:
-            return False
-    for ox, oy, _ in containers:
-        if ox == cx and oy == cy:
-            continue
-        px, py = ox - x, oy - y
-        along = px * dx + py * dy
-        if 0.0 < along < dist and (px * px + py * py - along * along
-                                   < B.CONTAINER_RADIUS * B.CONTAINER_RADIUS):
-            return False
-    return True

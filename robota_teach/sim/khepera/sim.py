@@ -15,9 +15,10 @@ import numpy as np
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.sim.khepera import body as B
+from robota_teach.sim.khepera.camera import CameraFrame, camera
 from robota_teach.sim.khepera.perception import PRIMITIVES, state_features
 from robota_teach.sim.khepera.scaffold import ScaffoldMixin
-from robota_teach.sim.khepera.sensors import CameraFrame, ambient, camera, ir_proximity
+from robota_teach.sim.khepera.sensors import ambient, ir_proximity
 from robota_teach.sim.khepera.world import WorldSpec
 
 _NOISE_BLOCK = 1 << 14
