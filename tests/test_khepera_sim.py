@@ -14,6 +14,7 @@ from robota_teach.sim.khepera import (
     STATE_FEATURES,
     Container,
     KheperaSim,
+    Obstacle,
     Pose,
     WorldObject,
     WorldSpec,
@@ -337,3 +338,61 @@ def test_a_continuous_motion_keeps_going_until_another_command() -> None:
     x2 = sim.pose.x
     _, info = sim.advance()
     assert not info["moving"] and sim.pose.x == x2
+
+
+def test_arm_and_gripper_act_only_if_not_already() -> None:
+    sim = fresh(empty_spec())
+    _, info = sim.step("raise_arm")  # the arm starts up
+    assert info["ticks"] == 1
+    _, info = sim.step("lower_arm")
+    assert info["ticks"] == B.ACTUATOR_TICKS
+    state, info = sim.step("lower_arm")
+    assert info["ticks"] == 1 and state[F["arm_up"]] == 0.0
+    _, info = sim.step("forward")
+    assert info["ticks"] == 3  # 1 cm at 8 cm/s, in 50 ms ticks
+
+
+def test_canisters_block_the_body_and_obstacles_hide_containers() -> None:
+    spec = replace(empty_spec(x=20.0, y=30.0),
+                   objects=(WorldObject("can", "plastic", 30.0, 30.0),))
+    sim = fresh(spec)
+    for _ in range(12):
+        sim.step("forward")
+    assert sim.pose.x <= 30.0 - B.OBJECT_RADIUS - B.ROBOT_RADIUS + 1e-9
+    assert sim.collisions() == 1
+    basket = Container("basket", 70.0, 30.0, (1, 1, 1, 1))
+    open_view = replace(empty_spec(x=30.0), containers=(basket,))
+    assert fresh(open_view).state_vector()[F["bars_seen"]] == 4
+    blocked = replace(open_view, obstacles=(Obstacle(45.0, 25.0, 4.0, 10.0),))
+    assert fresh(blocked).state_vector()[F["bars_seen"]] == 0
+
+
+def test_reset_returns_to_the_initial_world() -> None:
+    sim = fresh("tidy-room")
+    start = sim.spec
+    sim.remove_object("plastic-1")
+    sim.set_lamp(True)
+    sim.move_robot(Pose(20.0, 20.0, 1.0))
+    sim.reset(7)
+    assert sim.spec == start and sim.tick == 0
+
+
+def test_lamp_scaffolding_needs_a_lamp() -> None:
+    sim = fresh(empty_spec())
+    with pytest.raises(ValidationError, match="no lamp"):
+        sim.set_lamp(True)
+    sim.set_lamp(True, at=(60.0, 30.0))
+    assert sim.state_vector()[F["light_distance"]] < B.LIGHT_MAX_DISTANCE
+
+
+def test_world_files_reject_syntax_errors_and_unknown_keys() -> None:
+    with pytest.raises(ValidationError, match="invalid TOML"):
+        parse_world_toml("[arena\nwidth = 1")
+    text = BAD_WORLD.replace('material = "wood"', 'material = "copper"\ncolour = "red"')
+    with pytest.raises(ValidationError, match=r"line 18: field 'objects\[1\]\.colour': unknown"):
+        parse_world_toml(text)
+    with pytest.raises(ValidationError, match=r"field 'arena': missing"):
+        WorldSpec.from_dict({"robot": {"x": 1.0, "y": 1.0}})
+    degrees = parse_world_toml(BAD_WORLD.replace('"wood"', '"copper"').replace(
+        "y = 30.0", "y = 30.0\nheading_deg = 90.0"))
+    assert degrees.robot.heading == pytest.approx(math.pi / 2)
