@@ -63,3 +63,20 @@ def test_drama_commands_refuse_a_khepera_session(taught: Path) -> None:
     assert result.exit_code == 1 and "Khepera" in result.stderr
     result = cli(taught, "memory", "show", "doll", "X")
     assert result.exit_code == 1 and "drama show" in result.stderr
+
+
+def test_retracting_a_demonstration_removes_its_association(taught: Path) -> None:
+    def words_for(trigger: str) -> list[str]:
+        result = cli(taught, "run", "doll", "--trigger", trigger, "--json")
+        assert result.exit_code == 0, result.stderr
+        return [a["unit"] for a in json.loads(result.stdout)["retrieved"]]
+
+    assert words_for("key:3"), "the key retrieves the demonstrated movements"
+    events = json.loads(cli(taught, "events", "list", "--session", "doll", "--json").stdout)
+    taught_part = [e["position"] for e in events if e["type"] != "SessionStarted"]
+    result = cli(taught, "retract", "doll", "--from", str(taught_part[0]), "--to",
+                 str(taught_part[-1]))
+    assert result.exit_code == 0, result.stderr
+    assert words_for("key:3") == []
+    assert cli(taught, "check").exit_code == 0
+    assert cli(taught, "press", "doll", "2").exit_code == 0, "the session goes on after it"

@@ -7,6 +7,7 @@ from typing import Any
 
 from robota_teach.app.database import projections_of
 from robota_teach.core.errors import NotFoundError
+from robota_teach.core.events import NewEvent
 from robota_teach.core.retraction import (
     EventsRetracted,
     RetractionRestored,
@@ -38,9 +39,8 @@ def retract(store: EventStore, session: str, from_position: int, to_position: in
     events = store.read_stream(session)
     check_retraction(events, from_position, to_position)
     count = sum(1 for e in events if from_position <= e.position <= to_position)
-    (stored,) = store.append(
-        session, [EventsRetracted(from_position, to_position, reason)], events[-1].version
-    )
+    retraction = NewEvent(EventsRetracted(from_position, to_position, reason), events[-1].tick)
+    (stored,) = store.append(session, [retraction], events[-1].version)
     return {"session": session, "retraction_position": stored.position, "events_left_out": count,
             "from": from_position, "to": to_position}
 
@@ -50,9 +50,8 @@ def restore(store: EventStore, session: str, retraction_position: int) -> dict[s
     _teaching(store, session)
     events = store.read_stream(session)
     check_restore(events, retraction_position)
-    (stored,) = store.append(
-        session, [RetractionRestored(retraction_position)], events[-1].version
-    )
+    restored = NewEvent(RetractionRestored(retraction_position), events[-1].tick)
+    (stored,) = store.append(session, [restored], events[-1].version)
     return {"session": session, "restored": retraction_position, "position": stored.position}
 
 

@@ -200,6 +200,13 @@ def _find(store: EventStore, name: str) -> SessionInfo | None:
     return info
 
 
+def learned_network(store: EventStore, session: str) -> Any:
+    """The session's network as its memory projection has it (retracted events left out)."""
+    from robota_teach.app.drama_memory import network_at
+
+    return network_at(store, session)[0]
+
+
 def _memory(world: RobotaWorld) -> int:
     return network.memory_ticks(world.net)
 
@@ -217,8 +224,8 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
     started = SessionStarted(run_name, "robota", current.info.seed, "run", session, {
         **world.started.settings, "trigger": trigger, "parent_version": current.version,
     })
-    performer = RobotaWorld.for_run(started, network.quiet_copy(world.net), world.body.slots,
-                                    trigger)
+    performer = RobotaWorld.for_run(started, network.quiet_copy(learned_network(store, session)),
+                                    world.body.slots, trigger)
     performer.act(act)
     performer.act(TicksWaited(RUN_TICKS))
     store.create_session(run_name, "robota", current.info.seed, kind="run", parent=session,
@@ -249,7 +256,8 @@ def evaluate(store: EventStore, session: str) -> dict[str, Any]:
     current = _Session(store, session)
     world = current.world
     timed = [(s.event, s.tick) for s in current.stream]
-    result = evaluate_goals(world.net, world.keys, goals(timed, _memory(world)))
+    result = evaluate_goals(learned_network(store, session), world.keys,
+                            goals(timed, _memory(world)))
     return {"session": session, **result}
 
 

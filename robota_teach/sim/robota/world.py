@@ -17,6 +17,7 @@ from typing import Any
 
 from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
+from robota_teach.core.retraction import EventsRetracted, RetractionRestored
 from robota_teach.core.robota import fold, network
 from robota_teach.core.robota.events import (
     ActuatorChanged,
@@ -43,6 +44,7 @@ SENSOR_ACTS = (KeyPressed, SwitchTouched, DollTilted, DemonstratorMoved)
 TIMED_ACTS = (*SENSOR_ACTS, SoundRecorded)
 EDITS = (ConnectionsErased, KnowledgeLoaded)
 BOOKKEEPING = (ItemDemonstrated, RetrievalChecked, LessonCompleted)
+MEMORY_EDITS = (EventsRetracted, RetractionRestored)  # about the memory, not the doll
 DERIVED = (SensorChanged, ActuatorChanged, SoundPlayed)
 
 
@@ -110,6 +112,9 @@ class RobotaWorld:
 
     def act(self, event: DomainEvent, tick: int | None = None) -> int:
         """Apply one act/edit at ``tick`` (default: now; never before now); returns its tick."""
+        if isinstance(event, MEMORY_EDITS):  # recorded as stored; the doll is not involved
+            self.log.append(NewEvent(event, self.clock if tick is None else tick))
+            return self.clock
         at = self.clock if tick is None else max(tick, self.clock)
         self.advance(at)
         if isinstance(event, (*EDITS, *BOOKKEEPING)):  # take no time: recorded at once
