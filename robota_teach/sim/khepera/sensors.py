@@ -25,6 +25,8 @@ _RAYS_LOCAL = tuple(tuple((math.cos(a + o), math.sin(a + o), w)
                           for o, w in zip(B.IR_RAY_OFFSETS, B.IR_RAY_WEIGHTS, strict=True))
                     for a in B.IR_ANGLES)
 _INF = float("inf")
+_FACING = tuple((fx, fy) for _, _, fx, fy in SENSOR_LOCAL)
+_TWO_R = 2.0 * B.ROBOT_RADIUS
 _SPREAD = max(abs(o) for o in B.IR_RAY_OFFSETS)
 _COS_SPREAD, _SIN_SPREAD = math.cos(_SPREAD), math.sin(_SPREAD)
 _IR_B, _IR_CC = -2.0 * B.IR_X0, B.IR_C
@@ -222,25 +224,27 @@ def _cast_shapes(sx: float, sy: float, dx: float, dy: float, best: float,
 def ambient(x: float, y: float, ch: float, sh: float, lamp: tuple[float, float] | None,
             lamp_on: bool, noise: list[float], ni: int) -> tuple[list[int], int]:
     """Eight ambient readings: about 500 in the dark, down to about 50 facing a close lamp."""
-    out = []
+    dark, spread = B.AMBIENT_DARK, B.AMBIENT_NOISE
     if lamp is None or not lamp_on:
-        for k in range(8):
-            out.append(int(B.AMBIENT_DARK + noise[ni + k] * B.AMBIENT_NOISE + 0.5))
-        return out, ni + 8
-    # The lamp in the robot frame; sensor k sits at R * f_k on the rim, facing f_k.
+        return [int(dark + n * spread + 0.5) for n in noise[ni:ni + 8]], ni + 8
+    # The lamp in the robot frame; sensor k sits at R f_k on the rim, facing f_k, so the squared
+    # distance from sensor to lamp is |v|^2 + R^2 - 2 R (v . f_k).
     wx, wy = lamp[0] - x, lamp[1] - y
     vx, vy = ch * wx + sh * wy, ch * wy - sh * wx
     v2 = vx * vx + vy * vy + _R * _R
     inv_d0 = 1.0 / (B.LIGHT_D0 * B.LIGHT_D0)
-    diffuse = B.LIGHT_DIFFUSE
-    for k in range(8):
-        _, _, fx, fy = SENSOR_LOCAL[k]
-        along = vx * fx + vy * fy - _R  # (lamp - sensor) . f_k
-        d2 = v2 - 2.0 * _R * (along + _R)
-        d = math.sqrt(d2) if d2 > 1e-18 else 1e-9
-        facing = along / d if along > 0.0 else 0.0
-        gain = diffuse + (1.0 - diffuse) * (facing if facing < 1.0 else 1.0)
-        v = (B.AMBIENT_DARK - B.AMBIENT_SPAN * gain / (1.0 + d2 * inv_d0)
-             + noise[ni + k] * B.AMBIENT_NOISE)
+    diffuse = B.AMBIENT_SPAN * B.LIGHT_DIFFUSE
+    direct = B.AMBIENT_SPAN * (1.0 - B.LIGHT_DIFFUSE)
+    out = []
+    for (fx, fy), n in zip(_FACING, noise[ni:ni + 8], strict=True):
+        dot = vx * fx + vy * fy
+        d2 = v2 - _TWO_R * dot
+        along = dot - _R  # (lamp - sensor) . f_k
+        if along > 0.0:
+            facing = along / math.sqrt(d2)
+            lit = (diffuse + direct * (facing if facing < 1.0 else 1.0)) / (1.0 + d2 * inv_d0)
+        else:
+            lit = diffuse / (1.0 + d2 * inv_d0)
+        v = dark - lit + n * spread
         out.append(0 if v <= 0.0 else int(v + 0.5))
     return out, ni + 8
