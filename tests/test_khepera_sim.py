@@ -396,3 +396,14 @@ def test_world_files_reject_syntax_errors_and_unknown_keys() -> None:
     degrees = parse_world_toml(BAD_WORLD.replace('"wood"', '"copper"').replace(
         "y = 30.0", "y = 30.0\nheading_deg = 90.0"))
     assert degrees.robot.heading == pytest.approx(math.pi / 2)
+
+
+def test_a_refused_placement_leaves_the_world_unchanged() -> None:
+    sim = fresh("tidy-room")
+    before = sim.spec
+    robot = sim.pose
+    with pytest.raises(ValidationError, match="overlap the robot"):
+        sim.place_object(WorldObject("plastic-1", "plastic", robot.x + 1.0, robot.y))
+    with pytest.raises(ValidationError, match="outside the arena"):
+        sim.place_object(WorldObject("plastic-1", "plastic", -5.0, 10.0))
+    assert sim.spec == before

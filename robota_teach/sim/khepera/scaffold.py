@@ -149,18 +149,20 @@ class ScaffoldMixin:
         """Put an object on the floor (or into the closed gripper); an existing id is moved."""
         if obj.material not in MATERIALS:
             raise ValidationError(f"object {obj.id!r}: material must be one of {MATERIALS}")
+        if in_gripper:
+            if self._carried is not None and self._carried[0] != obj.id:
+                raise ValidationError(f"the gripper already holds {self._carried[0]!r}")
+        else:
+            self._check_inside(obj.x, obj.y, B.OBJECT_RADIUS, f"object {obj.id!r}")
+            if math.hypot(obj.x - self._x, obj.y - self._y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS:
+                raise ValidationError(f"object {obj.id!r} would overlap the robot")
         if obj.id in self._order:
             self._take(obj.id)
         else:
             self._order.append(obj.id)
         if in_gripper:
-            if self._carried is not None:
-                raise ValidationError(f"the gripper already holds {self._carried[0]!r}")
             self._carried, self._gripper_open = (obj.id, obj.material), False
         else:
-            self._check_inside(obj.x, obj.y, B.OBJECT_RADIUS, f"object {obj.id!r}")
-            if math.hypot(obj.x - self._x, obj.y - self._y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS:
-                raise ValidationError(f"object {obj.id!r} would overlap the robot")
             self._floor[obj.id] = (obj.material, obj.x, obj.y)
         self._changed()
 
