@@ -20,18 +20,23 @@ def plot_run(spec: WorldSpec, path: Sequence[Pose], out_file: str, title: str = 
     import matplotlib.pyplot as plt
     from matplotlib.patches import Circle, Rectangle
 
-    fig, ax = plt.subplots(figsize=(7.0, 7.0 * spec.height / max(spec.width, 1e-9) + 0.6))
+    fig, ax = plt.subplots(figsize=(8.2, 7.0 * spec.height / max(spec.width, 1e-9) + 0.6))
     ax.add_patch(Rectangle((0, 0), spec.width, spec.height, fill=False, lw=2, ec="black"))
     for box in spec.obstacles:
         ax.add_patch(Rectangle((box.x, box.y), box.width, box.height, fc="0.55", ec="0.3"))
     for c in spec.containers:
         ax.add_patch(Circle((c.x, c.y), B.CONTAINER_RADIUS, fc="white", lw=2,
                             ec=_CONTAINER_COLOURS.get(c.name, "black")))
-        ax.annotate(f"{c.name} {''.join(map(str, c.barcode))}", (c.x, c.y), ha="center",
-                    va="center", fontsize=7)
+        held = [oid for oid, name in spec.contents if name == c.name]
+        ax.annotate(f"{c.name} {''.join(map(str, c.barcode))}\n{len(held)} inside", (c.x, c.y),
+                    ha="center", va="center", fontsize=7)
+    contained = {oid for oid, _ in spec.contents}
     for o in spec.objects:
+        if o.id in contained:
+            continue  # counted in its container's label
+        carried = o.id == spec.carried
         ax.add_patch(Circle((o.x, o.y), B.OBJECT_RADIUS, fc=_MATERIAL_COLOURS.get(o.material),
-                            ec="black", lw=0.5))
+                            ec="tab:red" if carried else "black", lw=1.5 if carried else 0.5))
     if spec.lamp is not None:
         ax.plot(*spec.lamp, marker="*", ms=18, mec="black",
                 color="gold" if spec.lamp_on else "0.85", ls="none",
@@ -42,13 +47,14 @@ def plot_run(spec: WorldSpec, path: Sequence[Pose], out_file: str, title: str = 
         _draw_robot(ax, path[0], "0.6")
         _draw_robot(ax, path[-1], "tab:red")
     for material, colour in _MATERIAL_COLOURS.items():
-        ax.plot([], [], "o", color=colour, label=material)
+        if any(o.material == material for o in spec.objects):
+            ax.plot([], [], "o", color=colour, label=material)
     ax.set_xlim(-2, spec.width + 2)
     ax.set_ylim(-2, spec.height + 2)
     ax.set_aspect("equal")
     ax.set_xlabel("x (cm)")
     ax.set_ylabel("y (cm)")
-    ax.legend(loc="upper right", fontsize=7, framealpha=0.8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, framealpha=0.8)
     if title:
         ax.set_title(title)
     fig.tight_layout()
