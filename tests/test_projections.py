@@ -38,6 +38,13 @@ class SumAdapter:
 
 
 @pytest.fixture
+def store(any_url: str):
+    """These run on SQLite and on PostgreSQL: projections commit in the append's transaction."""
+    with EventStore.open(any_url) as s:
+        yield s
+
+
+@pytest.fixture
 def live(store: EventStore) -> MemoryProjections:
     memory = MemoryProjections(store, adapters={"khepera": SumAdapter()}).attach()
     store.create_session("s", "khepera", 1)
