@@ -27,7 +27,7 @@ class Experiment:
     paper: str
     trials: int = 0
     seed: int = 0
-    trigger: str = "key:0"
+    trigger: str = "key:1"
 
 
 EXPERIMENTS = (
