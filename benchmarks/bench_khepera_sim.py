@@ -61,7 +61,8 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     n = args.steps
-    base_wall, base_cpu = rates([bare_kinematics(n) for _ in range(args.repeats)], n)
+    # The bare step is ~100x cheaper: time 20x as many so the clocks' resolution does not matter.
+    base_wall, base_cpu = rates([bare_kinematics(20 * n) for _ in range(args.repeats)], 20 * n)
     print(f"{'baseline':>13} (bare kinematics): {base_wall:11,.0f} steps/s wall, "
           f"{base_cpu:11,.0f} steps/s CPU")
     for world in ("empty", "light-room", "tidy-room"):

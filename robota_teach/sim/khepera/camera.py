@@ -27,11 +27,13 @@ class CameraFrame:
     rounded half up and clamped to 0..255.
     """
 
-    __slots__ = ("_base", "_noise", "_block", "_at", "_bytes")
+    __slots__ = ("_base", "_noise", "_block", "_at", "_bytes", "_barred")
 
     def __init__(self, base: list[float] | None, noise: list[float], block: np.ndarray,
-                 at: int) -> None:
+                 at: int, barred: list[int] | None = None) -> None:
         self._base = base
+        # Pixels that may be darker than the background; None means "any of them".
+        self._barred = barred
         self._noise = noise  # the same normals as ``block``, as a list for scalar reads
         self._block = block
         self._at = at
@@ -51,6 +53,36 @@ class CameraFrame:
     def pixels(self) -> list[int]:
         return list(self.pixel_bytes())
 
+    def dark_flags(self) -> bytes:
+        """One byte per pixel, b"1" where the pixel is darker than BAR_DARK_BELOW, else b"0".
+
+        Exactly ``pixel_bytes()`` thresholded, but computed only for the pixels that can be that
+        dark given the most negative noise in the frame, with the same arithmetic as
+        ``pixel_bytes``.
+        """
+        if self._bytes is not None:
+            return self._bytes.translate(_DARK)
+        nz, at, s = self._noise, self._at, B.CAMERA_NOISE
+        low = min(nz[at:at + _NPIX]) * s
+        if self._base is None:
+            if low + _BG_HALF >= _DARK_LEVEL:
+                return _ALL_LIGHT
+            return self.pixel_bytes().translate(_DARK)
+        limit = _DARK_LEVEL - 0.5 - low + 1e-6  # base levels from here up cannot turn dark
+        base = self._base
+        candidates = (self._barred if self._barred is not None and limit <= _LIGHTEST_UNBARRED
+                      else range(_NPIX))
+        flags = bytearray(_ALL_LIGHT)
+        for i in candidates:
+            b = base[i]
+            if b < limit:
+                t = nz[at + i] * s
+                t += b
+                t += 0.5
+                if t < _DARK_LEVEL:
+                    flags[i] = 49
+        return bytes(flags)
+
     def darkest(self) -> int:
         if self._base is None and self._bytes is None:
             at = self._at
@@ -59,7 +91,12 @@ class CameraFrame:
         return min(self.pixel_bytes())
 
 
-_BACKGROUND_HALF = np.full(B.CAMERA_PIXELS, B.GREY_BACKGROUND + 0.5)
+_BG_HALF = B.GREY_BACKGROUND + 0.5
+_BACKGROUND_HALF = np.full(B.CAMERA_PIXELS, _BG_HALF)
+_DARK_LEVEL = float(B.BAR_DARK_BELOW)
+_DARK = bytes(49 if level < B.BAR_DARK_BELOW else 48 for level in range(256))  # b"1" / b"0"
+_ALL_LIGHT = b"0" * B.CAMERA_PIXELS
+_LIGHTEST_UNBARRED = min(B.GREY_BACKGROUND, B.GREY_CONTAINER)
 
 
 def camera(x: float, y: float, ch: float, sh: float,
@@ -83,6 +120,7 @@ def camera(x: float, y: float, ch: float, sh: float,
     if not seen:
         return CameraFrame(None, noise, block, ni), ni + B.CAMERA_PIXELS
     base = [B.GREY_BACKGROUND] * B.CAMERA_PIXELS
+    barred: set[int] = set()  # pixels a bar was painted on; the others are 170 or lighter
     for dist, bearing, half, code in sorted(seen, reverse=True):
         _fill(base, bearing + half, bearing - half, B.GREY_CONTAINER)
         face = max(dist - B.CONTAINER_RADIUS, 0.5)
@@ -90,29 +128,32 @@ def camera(x: float, y: float, ch: float, sh: float,
         u = units * B.BAR_UNIT / 2.0
         for width in code:
             u_end = u - width * B.BAR_UNIT
-            _fill(base, bearing + math.atan(u / face), bearing + math.atan(u_end / face),
-                  B.GREY_BAR)
+            barred.update(_fill(base, bearing + math.atan(u / face),
+                                bearing + math.atan(u_end / face), B.GREY_BAR))
             u = u_end - B.BAR_UNIT
-    return CameraFrame(base, noise, block, ni), ni + B.CAMERA_PIXELS
+    return CameraFrame(base, noise, block, ni, sorted(barred)), ni + B.CAMERA_PIXELS
 
 
-def _fill(base: list[float], left: float, right: float, grey: float) -> None:
-    """Paint the angular interval [right, left] (robot frame, + is left), by pixel coverage."""
+def _fill(base: list[float], left: float, right: float, grey: float) -> range:
+    """Paint the angular interval [right, left] (robot frame, + is left), by pixel coverage.
+
+    Returns the pixels touched."""
     p0 = (_HALF_FOV - left) * _PER_RADIAN
     p1 = (_HALF_FOV - right) * _PER_RADIAN
     if p1 <= 0.0 or p0 >= _NPIX or p1 <= p0:
-        return
+        return range(0)
     i0 = int(p0) if p0 > 0.0 else 0
     i1 = int(p1) if p1 < _NPIX else _NPIX - 1  # pixel holding the right edge
     if i0 == i1:
         base[i0] += (grey - base[i0]) * (min(p1, i0 + 1.0) - max(p0, float(i0)))
-        return
+        return range(i0, i0 + 1)
     first = i0 + 1.0 - p0 if p0 > i0 else 1.0
     base[i0] += (grey - base[i0]) * first
     if i1 > i0 + 1:
         base[i0 + 1:i1] = [grey] * (i1 - i0 - 1)
     last = p1 - i1 if p1 < i1 + 1.0 else 1.0
     base[i1] += (grey - base[i1]) * last
+    return range(i0, i1 + 1)
 
 
 def _clear(x: float, y: float, cx: float, cy: float, dist: float,

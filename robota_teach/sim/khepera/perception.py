@@ -85,17 +85,14 @@ def light(ambient: list[int]) -> tuple[float, float]:
 
 def bars(frame: CameraFrame) -> tuple[float, float, float]:
     """Number of dark runs on the camera line, their mean width and std-dev (pixels)."""
-    if frame.darkest() >= B.BAR_DARK_BELOW:
+    flags = frame.dark_flags()
+    if b"1" not in flags:
         return 0.0, 0.0, 0.0
-    flags = frame.pixel_bytes().translate(_DARK)
     widths = [len(run) for run in flags.split(b"0") if run]
     n = len(widths)
     mean = sum(widths) / n
     var = sum((w - mean) ** 2 for w in widths) / n
     return float(n), mean, math.sqrt(var)
-
-
-_DARK = bytes(49 if level < B.BAR_DARK_BELOW else 48 for level in range(256))  # b"1" / b"0"
 
 
 def state_features(proximity: list[int], ambient: list[int], frame: CameraFrame,
