@@ -58,6 +58,13 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
     out = []
     shapes = bool(near_boxes or near_circles)
     rng_ = B.IR_RANGE
+    # Each shape as a disc for the cone test: boxes by their bounding circle (conservative).
+    discs: list[tuple[float, float, float, tuple[float, float, float, float] | None]] = []
+    for b in near_boxes:
+        hw, hh = (b[2] - b[0]) * 0.5, (b[3] - b[1]) * 0.5
+        discs.append((b[0] + hw, b[1] + hh, math.sqrt(hw * hw + hh * hh), b))
+    for c in near_circles:
+        discs.append((c[0], c[1], c[2], None))
     for (lx, ly, fx, fy), rays, nz in zip(SENSOR_LOCAL, _RAYS_LOCAL, noise[ni:ni + 8],
                                           strict=True):
         sx = x + ch * lx - sh * ly
@@ -84,14 +91,19 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
                 ax = ch * fx - sh * fy
                 ay = sh * fx + ch * fy
             sensor_boxes, sensor_circles = [], []
-            for b in near_boxes:
-                # the box's bounding circle in the cone (conservative)
-                hw, hh = (b[2] - b[0]) * 0.5, (b[3] - b[1]) * 0.5
-                if _in_cone(b[0] + hw - sx, b[1] + hh - sy, ax, ay, math.sqrt(hw * hw + hh * hh)):
-                    sensor_boxes.append(b)
-            for c in near_circles:
-                if _in_cone(c[0] - sx, c[1] - sy, ax, ay, c[2]):
-                    sensor_circles.append(c)
+            for cx, cy, r, box in discs:  # as _in_cone, inlined
+                ox = cx - sx
+                oy = cy - sy
+                along = ox * ax + oy * ay
+                if along < -r or along > rng_ + r:
+                    continue
+                across = ox * ay - oy * ax
+                if (across if across > 0.0 else -across) <= \
+                        (along if along > 0.0 else 0.0) * _TAN_SPREAD + r * _SEC_SPREAD:
+                    if box is None:
+                        sensor_circles.append((cx, cy, r))
+                    else:
+                        sensor_boxes.append(box)
         total = 0.0
         if sensor_boxes or sensor_circles:
             total = _shape_rays(sx, sy, ch, sh, rays, east, west, north, south, width, height,
