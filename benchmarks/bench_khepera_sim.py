@@ -49,6 +49,27 @@ def sim_steps(world: str, steps: int, seed: int) -> tuple[float, float]:
     return time.perf_counter() - wall, time.process_time() - cpu
 
 
+def reflex_steps(world: str, steps: int, seed: int) -> tuple[float, float]:
+    """Wall and CPU seconds for a walk that turns away whenever its IR sees something.
+
+    It keeps the robot near walls, canisters and containers, with the camera busy: the
+    sensor-heaviest case (the decision reads the returned state vector each step).
+    """
+    sim = KheperaSim(load_world(world))
+    state, _ = sim.reset(seed)
+    draws = np.random.default_rng(seed).random(steps).tolist()
+    step = sim.step
+    wall, cpu = time.perf_counter(), time.process_time()
+    for r in draws:
+        force, angle = state[0], state[1]
+        if force > 300.0:
+            action = "turn_left" if angle <= 0.0 else "turn_right"
+        else:
+            action = "forward" if r < 0.8 else ("turn_left" if r < 0.9 else "turn_right")
+        state, _ = step(action, True)
+    return time.perf_counter() - wall, time.process_time() - cpu
+
+
 def rates(timings: list[tuple[float, float]], steps: int) -> tuple[float, float]:
     """Median steps/s by wall-clock and by CPU time."""
     return (statistics.median(steps / w for w, _ in timings),
@@ -65,10 +86,12 @@ def main() -> None:
     base_wall, base_cpu = rates([bare_kinematics(20 * n) for _ in range(args.repeats)], 20 * n)
     print(f"{'baseline':>13} (bare kinematics): {base_wall:11,.0f} steps/s wall, "
           f"{base_cpu:11,.0f} steps/s CPU")
-    for world in ("empty", "light-room", "tidy-room"):
-        wall, cpu = rates([sim_steps(world, n, seed) for seed in range(args.repeats)], n)
+    walks = [("random", sim_steps, w) for w in ("empty", "light-room", "tidy-room")]
+    walks += [("reflex", reflex_steps, w) for w in ("light-room", "tidy-room")]
+    for kind, walk, world in walks:
+        wall, cpu = rates([walk(world, n, seed) for seed in range(args.repeats)], n)
         verdict = "meets" if cpu >= 20_000 else "BELOW"
-        print(f"{world:>13} (full step):      {wall:11,.0f} steps/s wall, {cpu:11,.0f} "
+        print(f"{world:>13} ({kind} walk):    {wall:11,.0f} steps/s wall, {cpu:11,.0f} "
               f"steps/s CPU; one step = {base_cpu / cpu:5.1f} bare steps; {verdict} the "
               f"20,000 target (median of {args.repeats})")
 

@@ -16,6 +16,7 @@ _INF = float("inf")
 _NPIX = B.CAMERA_PIXELS
 _HALF_FOV = B.CAMERA_FOV / 2.0
 _PER_RADIAN = 1.0 / B.PIXEL_ANGLE
+_COS_HALF, _SIN_HALF = math.cos(_HALF_FOV), math.sin(_HALF_FOV)
 
 
 class CameraFrame:
@@ -111,6 +112,11 @@ def camera(x: float, y: float, ch: float, sh: float,
         if fwd < 0.0:  # behind the robot: the view is only 36 degrees wide
             continue
         lat = -sh * vx + ch * vy
+        # Cheap reject of a drum wholly outside the 36-degree wedge: its distance from the
+        # wedge's edge, |lat| cos 18 - fwd sin 18, is more than its radius (the exact test below
+        # says the same, so this only saves the trigonometry).
+        if (lat if lat > 0.0 else -lat) * _COS_HALF - fwd * _SIN_HALF > B.CONTAINER_RADIUS + 1e-6:
+            continue
         dist = math.sqrt(vx * vx + vy * vy)
         half = math.asin(min(1.0, B.CONTAINER_RADIUS / dist))
         bearing = math.atan2(lat, fwd)

@@ -75,23 +75,33 @@ def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height:
             # within +-15 degrees of the axis, can point at it steeply enough to reach it.
             ax = ch * fx - sh * fy
             ay = sh * fx + ch * fy
+            # The largest component towards a wall of rays within +-15 degrees of the axis:
+            # 1 if the axis is within 15 degrees of the wall's normal, else that of the edge ray.
+            abs_x = ax if ax > 0.0 else -ax
+            abs_y = ay if ay > 0.0 else -ay
             p = width - sx
             if p < rng_:
-                east = p < rng_ * _reach_cos(ax, ay) + 1e-9
+                east = p < rng_ * (1.0 if ax >= _COS_SPREAD
+                                   else ax * _COS_SPREAD + abs_y * _SIN_SPREAD) + 1e-9
             if sx < rng_:
-                west = sx < rng_ * _reach_cos(-ax, ay) + 1e-9
+                west = sx < rng_ * (1.0 if -ax >= _COS_SPREAD
+                                    else -ax * _COS_SPREAD + abs_y * _SIN_SPREAD) + 1e-9
             p = height - sy
             if p < rng_:
-                north = p < rng_ * _reach_cos(ay, ax) + 1e-9
+                north = p < rng_ * (1.0 if ay >= _COS_SPREAD
+                                    else ay * _COS_SPREAD + abs_x * _SIN_SPREAD) + 1e-9
             if sy < rng_:
-                south = sy < rng_ * _reach_cos(-ay, ax) + 1e-9
+                south = sy < rng_ * (1.0 if -ay >= _COS_SPREAD
+                                     else -ay * _COS_SPREAD + abs_x * _SIN_SPREAD) + 1e-9
         sensor_boxes, sensor_circles = near_boxes, near_circles
         if shapes:  # only the shapes this sensor's cone can reach
             if not walls:
                 ax = ch * fx - sh * fy
                 ay = sh * fx + ch * fy
             sensor_boxes, sensor_circles = [], []
-            for cx, cy, r, box in discs:  # as _in_cone, inlined
+            # A disc is reachable if it comes within range along the axis and within the cone
+            # widened by its radius (conservative: it may still be missed by the three rays).
+            for cx, cy, r, box in discs:
                 ox = cx - sx
                 oy = cy - sy
                 along = ox * ax + oy * ay
@@ -166,27 +176,6 @@ def _shape_rays(sx: float, sy: float, ch: float, sh: float,
             d = d if d > 0.0 else 0.0
             total += w * _IR_NUM / (d * d + _IR_B * d + _IR_CC)
     return total
-
-
-def _in_cone(ox: float, oy: float, ax: float, ay: float, r: float) -> bool:
-    """Can a ray of the sensor cone (axis ``ax, ay``) reach a disc at offset ``ox, oy``?
-
-    Conservative: the disc must come within range and within the cone widened by its radius.
-    """
-    along = ox * ax + oy * ay
-    if along < -r or along > B.IR_RANGE + r:
-        return False
-    across = ox * ay - oy * ax
-    return (across if across > 0.0 else -across) <= (along if along > 0.0 else 0.0) * _TAN_SPREAD \
-        + r * _SEC_SPREAD
-
-
-def _reach_cos(toward: float, across: float) -> float:
-    """Largest component towards a wall of the rays around an axis with components
-    ``toward`` (along the wall's outward normal) and ``across``."""
-    if toward >= _COS_SPREAD:
-        return 1.0
-    return toward * _COS_SPREAD + (across if across > 0.0 else -across) * _SIN_SPREAD
 
 
 def _cast_shapes(sx: float, sy: float, dx: float, dy: float, best: float,

@@ -264,8 +264,8 @@ class KheperaSim(ScaffoldMixin):
                                       present, resistivity)
 
     def _reserve_noise(self) -> None:
-        self._require_reset()
-        if self._ni + _NOISE_RESERVE > len(self._noise):
+        if self._ni + _NOISE_RESERVE > len(self._noise):  # also true before the first reset
+            self._require_reset()
             self._new_noise_block()
 
     def _new_noise_block(self) -> None:
