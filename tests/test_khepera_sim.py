@@ -70,8 +70,11 @@ def test_same_seed_same_actions_give_byte_identical_state_vectors() -> None:
 
 
 def test_state_vector_has_table_1_features_and_is_computed_from_sensors_alone() -> None:
-    sim = fresh("tidy-room")
-    for prim in ("forward", "turn_left", "lower_arm", "open_gripper"):
+    spec = replace(empty_spec(x=30.0, y=30.0, heading=0.0), lamp=(40.0, 50.0), lamp_on=True,
+                   objects=(WorldObject("can", "copper", 36.0, 29.0),),
+                   containers=(Container("basket", 70.0, 32.0, (1, 1, 1, 1)),))
+    sim = fresh(spec)
+    for prim in ("turn_right", "lower_arm", "open_gripper", "forward", "close_gripper"):
         state, _ = sim.step(prim)
         assert state.shape == (len(STATE_FEATURES),)
         raw = sim.sensors()
@@ -82,6 +85,10 @@ def test_state_vector_has_table_1_features_and_is_computed_from_sensors_alone() 
                                raw["resistivity"])
         assert np.array_equal(state, np.array(again))
         assert np.array_equal(state, sim.state_vector())
+    # every kind of feature was live in that last state
+    assert state[F["repulsive_force"]] > 0 and state[F["light_distance"]] < B.LIGHT_MAX_DISTANCE
+    assert state[F["bars_seen"]] > 0 and state[F["object_in_gripper"]] == 1.0
+    assert state[F["resistivity"]] > 0
 
 
 def test_discrete_primitives_move_one_cm_and_turn_five_degrees() -> None:
