@@ -74,8 +74,10 @@ def test_state_vector_has_table_1_features_and_is_computed_from_sensors_alone() 
                    objects=(WorldObject("can", "copper", 36.0, 29.0),),
                    containers=(Container("basket", 70.0, 32.0, (1, 1, 1, 1)),))
     sim = fresh(spec)
+    states = []
     for prim in ("turn_right", "lower_arm", "open_gripper", "forward", "close_gripper"):
         state, _ = sim.step(prim)
+        states.append(state)
         assert state.shape == (len(STATE_FEATURES),)
         raw = sim.sensors()
         again = state_features(raw["ir_proximity"], raw["ir_ambient"],
@@ -85,10 +87,12 @@ def test_state_vector_has_table_1_features_and_is_computed_from_sensors_alone() 
                                raw["resistivity"])
         assert np.array_equal(state, np.array(again))
         assert np.array_equal(state, sim.state_vector())
-    # every kind of feature was live in that last state
-    assert state[F["repulsive_force"]] > 0 and state[F["light_distance"]] < B.LIGHT_MAX_DISTANCE
-    assert state[F["bars_seen"]] > 0 and state[F["object_in_gripper"]] == 1.0
-    assert state[F["resistivity"]] > 0
+    # every feature was live on the way: the canister seen by the IR, then held
+    live = np.array(states)
+    assert live[3, F["repulsive_force"]] > 0 and live[4, F["repulsive_force"]] == 0
+    assert (live[:, F["light_distance"]] < B.LIGHT_MAX_DISTANCE).all()
+    assert (live[:, F["bars_seen"]] > 0).all()
+    assert live[4, F["object_in_gripper"]] == 1.0 and live[4, F["resistivity"]] > 0
 
 
 def test_discrete_primitives_move_one_cm_and_turn_five_degrees() -> None:
