@@ -28,18 +28,19 @@ def print_version(ctx: typer.Context, value: bool) -> None:
         raise typer.Exit()
 
 
+VersionFlag = Annotated[
+    bool,
+    typer.Option("--version", callback=print_version, is_eager=True,
+                 help="Show the version and exit."),
+]
+
+
 def _version_option() -> Any:
     """A ``--version`` option built by typer itself, to attach to every command."""
     probe = typer.Typer()
 
     @probe.command()
-    def _probe(
-        version: Annotated[
-            bool,
-            typer.Option("--version", callback=print_version, is_eager=True,
-                         help="Show the version and exit."),
-        ] = False,
-    ) -> None:
+    def _probe(version: VersionFlag = False) -> None:
         """Never run; only its option is used."""
 
     option = next(p for p in typer.main.get_command(probe).params if p.name == "version")

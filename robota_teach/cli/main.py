@@ -9,7 +9,7 @@ import typer
 
 from robota_teach.cli import maintenance_cmds, store_cmds, teach_cmds
 from robota_teach.cli.context import DB_ENV, DEFAULT_DB
-from robota_teach.cli.framework import new_typer, print_version
+from robota_teach.cli.framework import VersionFlag, new_typer
 
 app = new_typer(
     "Teach robots by demonstration, keep every teaching act as an event, and inspect, diff "
@@ -27,11 +27,7 @@ def main(
             help=f"SQLite file or SQLAlchemy URL [default: ./{DEFAULT_DB}]",
         ),
     ] = None,
-    version: Annotated[
-        bool,
-        typer.Option("--version", callback=print_version, is_eager=True,
-                     help="Show the version and exit."),
-    ] = False,
+    version: VersionFlag = False,
 ) -> None:
     ctx.obj = {"db": db}
 
