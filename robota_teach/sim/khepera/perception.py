@@ -29,11 +29,12 @@ def repulsive(proximity: list[int]) -> tuple[float, float]:
     ahead, the case that matters most when approaching things. Readings at or below the noise
     floor count as nothing, so free space gives exactly (0, 0).
     """
+    floor = B.IR_FLOOR
+    if max(proximity) <= floor:
+        return 0.0, 0.0
     vx = vy = 0.0
-    for k in range(8):
-        v = proximity[k]
-        if v > B.IR_FLOOR:
-            ux, uy = _UNIT[k]
+    for v, (ux, uy) in zip(proximity, _UNIT, strict=True):
+        if v > floor:
             vx += v * ux
             vy += v * uy
     if vx == 0.0 and vy == 0.0:
@@ -52,9 +53,9 @@ def light(ambient: list[int]) -> tuple[float, float]:
     plus the diffuse part inverts the intensity model to a distance.
     No light detected: (LIGHT_MAX_DISTANCE, 0).
     """
-    drops = [B.AMBIENT_DARK - v for v in ambient]
-    if max(drops) <= B.LIGHT_FLOOR:
+    if B.AMBIENT_DARK - min(ambient) <= B.LIGHT_FLOOR:  # the largest drop
         return B.LIGHT_MAX_DISTANCE, 0.0
+    drops = [B.AMBIENT_DARK - v for v in ambient]
     base = min(drops)
     sxx = sxy = syy = sxr = syr = 0.0
     n = 0
