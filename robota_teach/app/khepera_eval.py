@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -154,6 +155,9 @@ def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: 
         raise ValidationError("--trials must be 1 or more")
     budget = steps or DEFAULT_STEPS[criterion]
     opts = RANDOM_OPTIONS[criterion] if options is None else options
+    if criterion == "tidy-up":  # Tidy Up on its own: only plastic canisters to tidy
+        template = replace(template, objects=tuple(o for o in template.objects
+                                                   if o.material == "plastic"))
     successes = collisions = collided_trials = capped = 0
     stalled = 0
     for i in range(trials):

@@ -18,7 +18,7 @@ from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.khepera.lesson_format import Lesson, TeachStep, parse_lesson
 from robota_teach.core.session import SessionStarted
-from robota_teach.sim.khepera import load_world
+from robota_teach.sim.khepera import WorldSpec, load_world
 from robota_teach.sim.khepera.teachers import TEACHERS, option_specs
 from robota_teach.storage.store import EventStore
 
@@ -36,7 +36,13 @@ def read_lesson(path: Path) -> Lesson:
 
 
 def lesson_world(lesson: Lesson, path: Path) -> tuple[dict[str, Any], str]:
-    """The world of a lesson: a built-in name, or a file relative to the lesson file."""
+    """The world of a lesson: inline, a built-in name, or a file relative to the lesson."""
+    if isinstance(lesson.world, dict):
+        try:
+            spec = WorldSpec.from_dict(lesson.world)
+        except ValidationError as exc:
+            raise ValidationError(f"{path.name}: [world]: {exc}") from None
+        return spec.to_dict(), str(lesson.world.get("name", lesson.name))
     candidate = path.parent / lesson.world
     target = str(candidate) if lesson.world.endswith(".toml") and candidate.is_file() else \
         lesson.world
@@ -105,6 +111,14 @@ def teach_steps(teaching: TeachingSession, lesson: Lesson, seed: int,
 
 
 def teach_one(teaching: TeachingSession, step: TeachStep, rng: np.random.Generator) -> None:
+    teaching.lesson_k = step.k
+    try:
+        teach_step(teaching, step, rng)
+    finally:
+        teaching.lesson_k = None
+
+
+def teach_step(teaching: TeachingSession, step: TeachStep, rng: np.random.Generator) -> None:
     if step.teacher is None:
         teaching.start("sequence", step.competence)
         for action in step.actions:

@@ -28,7 +28,14 @@ from robota_teach.core.khepera.events import (
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import Executor
 from robota_teach.core.session import SessionStarted
-from robota_teach.sim.khepera import Container, KheperaSim, Pose, WorldObject, WorldSpec
+from robota_teach.sim.khepera import (
+    DEFAULT_BARCODES,
+    Container,
+    KheperaSim,
+    Pose,
+    WorldObject,
+    WorldSpec,
+)
 
 MOULD_STEP_CAP = 400
 """Most primitives one moulded or executed competence may run while teaching."""
@@ -71,8 +78,9 @@ def apply_scaffold(sim: KheperaSim, change: str, d: dict[str, Any]) -> None:
     """Carry out one recorded scaffold change on the simulator (details as in the event)."""
     try:
         if change == "object_placed":
-            sim.place_object(WorldObject(str(d["id"]), str(d["material"]), float(d["x"]),
-                                         float(d["y"])))
+            sim.place_object(WorldObject(str(d["id"]), str(d["material"]), float(d.get("x", 0)),
+                                         float(d.get("y", 0))),
+                             in_gripper=bool(d.get("in_gripper", False)))
         elif change == "object_removed":
             sim.remove_object(str(d["id"]))
         elif change == "lamp_switched":
@@ -80,8 +88,10 @@ def apply_scaffold(sim: KheperaSim, change: str, d: dict[str, Any]) -> None:
         elif change == "robot_moved":
             sim.move_robot(Pose(float(d["x"]), float(d["y"]), float(d["heading"])))
         elif change == "container_placed":
-            sim.place_container(Container(str(d["name"]), float(d["x"]), float(d["y"]),
-                                          d["barcode"]))
+            name = str(d["name"])
+            code = d.get("barcode", DEFAULT_BARCODES.get(name, (1,)))
+            sim.place_container(Container(name, float(d["x"]), float(d["y"]),
+                                          tuple(int(b) for b in code)))
         elif change == "container_removed":
             sim.remove_container(str(d["name"]))
         else:
@@ -109,6 +119,7 @@ class TeachingSession:
         self.hierarchy.apply(stored[0])
         self.version = len(stored)
         self.new_events: list[NewEvent] = []
+        self.lesson_k: int | None = None
         for item in stored[1:]:
             self._replay(item)
 
@@ -144,8 +155,9 @@ class TeachingSession:
         self.hierarchy.apply(event)
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 
-    def start(self, level: str, label: str) -> None:
-        self.record(LearningStarted(level, label))
+    def start(self, level: str, label: str, k: int | None = None) -> None:
+        """Start learning; ``k`` (or ``self.lesson_k`` set by a lesson step) overrides k."""
+        self.record(LearningStarted(level, label, k if k is not None else self.lesson_k))
 
     def stop(self) -> None:
         if self.hierarchy.active is None:

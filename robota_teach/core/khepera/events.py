@@ -28,10 +28,14 @@ SCAFFOLD_CHANGES = (
 @event_type("LearningStarted", version=1)
 @dataclass(frozen=True)
 class LearningStarted(DomainEvent):
-    """The teacher pressed "start learning" for a (new or existing) competence."""
+    """The teacher pressed "start learning" for a (new or existing) competence.
+
+    ``k`` overrides the memory table's k rule for this competence from now on (None: keep).
+    """
 
     level: str
     label: str
+    k: int | None = None
 
 
 @event_type("LearningStopped", version=1)

@@ -47,6 +47,7 @@ class Hierarchy:
         self.active_level: str | None = None
         self.top: str | None = None
         self.events_applied = 0
+        self.k_of: dict[str, int] = {}
         self._pending_steps: list[str] = []
         self._pending_scaffolds = 0
 
@@ -68,6 +69,10 @@ class Hierarchy:
 
     def table(self, label: str) -> MemoryTable:
         return self.tables[label]
+
+    def choose(self, label: str, state: list[float]) -> str:
+        """What competence ``label``'s table picks for ``state`` (its k rule or override)."""
+        return str(self.tables[label].predict([state])[0])
 
     def effort_dict(self) -> dict[str, dict[str, int]]:
         return {label: e.to_dict() for label, e in sorted(self.effort.items())}
@@ -105,6 +110,10 @@ class Hierarchy:
             raise ValidationError(
                 f"{ev.label!r} is a {existing.level}, it cannot be extended as a {ev.level}"
             )
+        if ev.k is not None:
+            if not 1 <= ev.k <= 50:
+                raise ValidationError(f"k must be between 1 and 50, got {ev.k}")
+            self._set_k(ev.label, ev.k)
         self.active, self.active_level = ev.label, ev.level
         self._pending_steps = []
         effort = self.effort.setdefault(ev.label, Effort())
@@ -167,6 +176,16 @@ class Hierarchy:
         else:
             self.effort[self.active].scaffolds += 1
 
+    def _set_k(self, label: str, k: int) -> None:
+        self.k_of[label] = k
+        old = self.tables.get(label)
+        if old is not None and old.k != k:
+            table = MemoryTable(list(STATE_FEATURES), k=k)
+            rows = old.rows()
+            if rows:
+                table.add_many([r for r, _ in rows], [lab for _, lab in rows])
+            self.tables[label] = table
+
     # ---------------------------------------------------------------- helpers
     def _require_active(self, what: str) -> str:
         if self.active is None:
@@ -187,7 +206,7 @@ class Hierarchy:
         if comp is None:
             comp = Competence(label, self.active_level or "")
             self.competences[label] = comp
-            self.tables[label] = MemoryTable(list(STATE_FEATURES))
+            self.tables[label] = MemoryTable(list(STATE_FEATURES), k=self.k_of.get(label))
         self.tables[label].add([float(v) for v in state], row_label)
         comp.rows += 1
         if row_label != GOAL_LABEL and row_label not in PRIMITIVES:

@@ -12,7 +12,7 @@ import re
 import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NoReturn
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.competences import PRIMITIVES, check_label, check_level
@@ -22,7 +22,8 @@ OptionSpec = Mapping[str, tuple[Any, ...] | type]
 
 CRITERIA = ("scared-of-light", "tidy-up", "tidy-up-copper")
 TOP_KEYS = {"name", "robot", "description", "world", "seed", "evaluation", "teach"}
-TEACH_KEYS = {"competence", "level", "teacher", "episodes", "options", "actions", "continuous"}
+TEACH_KEYS = {"competence", "level", "teacher", "episodes", "options", "actions", "continuous",
+              "k"}
 EVAL_KEYS = {"criterion", "template", "steps", "trials", "competence"}
 MAX_EPISODES = 1000
 
@@ -39,12 +40,13 @@ class TeachStep:
     options: dict[str, Any] = field(default_factory=dict)
     actions: tuple[str, ...] = ()
     continuous: bool = False
+    k: int | None = None
 
 
 @dataclass(frozen=True)
 class Evaluation:
     criterion: str
-    template: str
+    template: str  # a world name or file; "" means the lesson's own world
     steps: int
     trials: int
     competence: str | None = None
@@ -52,9 +54,11 @@ class Evaluation:
 
 @dataclass(frozen=True)
 class Lesson:
+    """``world`` is a built-in world name or file path, or an inline world table (a dict)."""
+
     name: str
     description: str
-    world: str
+    world: str | dict[str, Any]
     seed: int
     steps: tuple[TeachStep, ...]
     evaluation: Evaluation | None
@@ -116,7 +120,7 @@ class _Parser:
         self.data, self.source, self.loc, self.teachers = data, source, loc, teachers
         self.known_actions: set[str] = set(PRIMITIVES)
 
-    def fail(self, table: str | None, key: str | None, msg: str, index: int = 0) -> None:
+    def fail(self, table: str | None, key: str | None, msg: str, index: int = 0) -> NoReturn:
         where = f"{table} {index + 1}: " if table == "teach" else f"{table}: " if table else ""
         field_part = f"field '{key}': " if key else ""
         line = self.loc.line(table, key, index)
@@ -149,7 +153,10 @@ class _Parser:
         if robot != "khepera":
             self.fail(None, "robot", f"this is a Khepera lesson format, got robot {robot!r}")
         description = self.get(self.data, "description", str, top)
-        world = self.get(self.data, "world", str, top)
+        world = self.data.get("world")
+        if not isinstance(world, str | dict):
+            self.fail(None, "world", "give a world name, a world file, or a [world] table"
+                      if world is not None else "missing required field 'world'")
         seed = self.get(self.data, "seed", int, top)
         if seed < 0:
             self.fail(None, "seed", "must be 0 or more")
@@ -233,7 +240,10 @@ class _Parser:
         options = self.get(raw, "options", dict, where, required=False, default={})
         self.check_options(options, self.teachers[teacher], teacher, i)
         continuous = self.get(raw, "continuous", bool, where, required=False, default=False)
-        return TeachStep(i, label, level, teacher, episodes, dict(options), (), continuous)
+        k = self.get(raw, "k", int, where, required=False)
+        if k is not None and not 1 <= k <= 50:
+            self.fail("teach", "k", "must be between 1 and 50", i)
+        return TeachStep(i, label, level, teacher, episodes, dict(options), (), continuous, k)
 
     def check_options(
         self, options: dict[str, Any], spec: OptionSpec, teacher: str, i: int
@@ -262,7 +272,7 @@ class _Parser:
                     i,
                 )
 
-    def evaluation(self, world: str) -> Evaluation | None:
+    def evaluation(self, world: str | dict[str, Any]) -> Evaluation | None:
         raw = self.data.get("evaluation")
         if raw is None:
             return None
@@ -273,7 +283,7 @@ class _Parser:
         criterion = self.get(raw, "criterion", str, where)
         if criterion not in CRITERIA:
             self.fail("evaluation", "criterion", f"must be one of {list(CRITERIA)}")
-        template = self.get(raw, "template", str, where, required=False, default=world)
+        template = self.get(raw, "template", str, where, required=False, default="")
         steps = self.get(raw, "steps", int, where, required=False, default=600)
         trials = self.get(raw, "trials", int, where, required=False, default=30)
         for key, value in (("steps", steps), ("trials", trials)):

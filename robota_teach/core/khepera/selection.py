@@ -122,7 +122,7 @@ class Executor:
         if self._idle_selections > STALL_LIMIT:
             raise _Stop("stalled")
         state = [float(v) for v in self.sim.state_vector()]
-        return self.hierarchy.tables[label].predict([state])[0]
+        return self.hierarchy.choose(label, state)
 
     def _task(self, label: str, chain: tuple[str, ...]) -> None:
         start = len(self.trace.steps)
