@@ -79,11 +79,13 @@ def mould(store: EventStore, session: str, action: str, times: int = 1,
     return _commit(store, teaching)
 
 
-def learn_start(store: EventStore, session: str, level: str, label: str) -> dict[str, Any]:
+def learn_start(store: EventStore, session: str, level: str, label: str,
+                k: int | None = None) -> dict[str, Any]:
+    """Start learning ``label`` at ``level``; ``k`` overrides its memory's k rule."""
     if level not in LEVELS:
         raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
     teaching = open_session(store, session)
-    teaching.start(level, label)
+    teaching.start(level, label, k)
     return _commit(store, teaching)
 
 

@@ -21,6 +21,7 @@ from robota_teach.core.khepera.events import (
     GoalMarked,
     LearningStarted,
     LearningStopped,
+    MemoryKSet,
     NegativeExampleMarked,
     PrimitiveMoulded,
     ScaffoldChanged,
@@ -156,8 +157,12 @@ class TeachingSession:
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 
     def start(self, level: str, label: str, k: int | None = None) -> None:
-        """Start learning; ``k`` (or ``self.lesson_k`` set by a lesson step) overrides k."""
-        self.record(LearningStarted(level, label, k if k is not None else self.lesson_k))
+        """Start learning; ``k`` (or ``self.lesson_k`` set by a lesson step) overrides the
+        table's k rule, recorded as a MemoryKSet event when it changes anything."""
+        self.record(LearningStarted(level, label))
+        k = k if k is not None else self.lesson_k
+        if k is not None and self.hierarchy.k_of.get(label) != k:
+            self.record(MemoryKSet(label, k))
 
     def stop(self) -> None:
         if self.hierarchy.active is None:

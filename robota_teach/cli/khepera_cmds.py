@@ -64,6 +64,8 @@ def learn(
     level: Annotated[str | None, typer.Option("--level", help="sequence, task or behaviour.")]
     = None,
     label: Annotated[str | None, typer.Option("--label", help="Name of the competence.")] = None,
+    k: Annotated[int | None, typer.Option("--k", min=1, max=50,
+                                          help="Override the memory table's k rule.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
     """Start learning a competence (new, or more episodes of an existing one), or stop."""
@@ -72,9 +74,9 @@ def learn(
     if what == "start":
         if level is None or label is None:
             raise ValidationError("learn start needs --level and --label")
-        result = khepera.learn_start(store, session, level, label)
+        result = khepera.learn_start(store, session, level, label, k)
     elif what == "stop":
-        if level is not None or label is not None:
+        if level is not None or label is not None or k is not None:
             raise ValidationError("learn stop takes no --level or --label")
         result = khepera.learn_stop(store, session)
     else:

@@ -28,14 +28,19 @@ SCAFFOLD_CHANGES = (
 @event_type("LearningStarted", version=1)
 @dataclass(frozen=True)
 class LearningStarted(DomainEvent):
-    """The teacher pressed "start learning" for a (new or existing) competence.
-
-    ``k`` overrides the memory table's k rule for this competence from now on (None: keep).
-    """
+    """The teacher pressed "start learning" for a (new or existing) competence."""
 
     level: str
     label: str
-    k: int | None = None
+
+
+@event_type("MemoryKSet", version=1)
+@dataclass(frozen=True)
+class MemoryKSet(DomainEvent):
+    """From now on competence ``label``'s memory table uses ``k`` instead of the k rule."""
+
+    label: str
+    k: int
 
 
 @event_type("LearningStopped", version=1)

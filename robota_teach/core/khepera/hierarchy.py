@@ -29,6 +29,7 @@ from robota_teach.core.khepera.events import (
     GoalMarked,
     LearningStarted,
     LearningStopped,
+    MemoryKSet,
     NegativeExampleMarked,
     PrimitiveMoulded,
     ScaffoldChanged,
@@ -110,10 +111,6 @@ class Hierarchy:
             raise ValidationError(
                 f"{ev.label!r} is a {existing.level}, it cannot be extended as a {ev.level}"
             )
-        if ev.k is not None:
-            if not 1 <= ev.k <= 50:
-                raise ValidationError(f"k must be between 1 and 50, got {ev.k}")
-            self._set_k(ev.label, ev.k)
         self.active, self.active_level = ev.label, ev.level
         self._pending_steps = []
         effort = self.effort.setdefault(ev.label, Effort())
@@ -176,6 +173,12 @@ class Hierarchy:
         else:
             self.effort[self.active].scaffolds += 1
 
+    def _set_k_event(self, ev: MemoryKSet) -> None:
+        check_label(ev.label)
+        if not 1 <= ev.k <= 50:
+            raise ValidationError(f"k must be between 1 and 50, got {ev.k}")
+        self._set_k(ev.label, ev.k)
+
     def _set_k(self, label: str, k: int) -> None:
         self.k_of[label] = k
         old = self.tables.get(label)
@@ -231,6 +234,7 @@ _HANDLERS: dict[type, Any] = {
     GoalMarked: Hierarchy._goal,
     NegativeExampleMarked: Hierarchy._negative,
     ScaffoldChanged: Hierarchy._scaffold,
+    MemoryKSet: Hierarchy._set_k_event,
 }
 
 

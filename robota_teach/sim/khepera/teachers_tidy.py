@@ -65,6 +65,24 @@ def in_drop_zone(sim: KheperaSim, container: str) -> bool:
     return False
 
 
+def hidden_behind(sim: KheperaSim, container: str) -> str | None:
+    """Ground truth: the container that hides ``container`` from the robot, if one does."""
+    pose, spec = sim.pose, sim.spec
+    target = next((c for c in spec.containers if c.name == container), None)
+    if target is None:
+        return None
+    dx, dy = target.x - pose.x, target.y - pose.y
+    dist = math.hypot(dx, dy) or 1.0
+    for c in spec.containers:
+        if c.name == container:
+            continue
+        along = ((c.x - pose.x) * dx + (c.y - pose.y) * dy) / dist
+        off = abs((c.x - pose.x) * dy - (c.y - pose.y) * dx) / dist
+        if 0 < along < dist and off < B.CONTAINER_RADIUS:
+            return c.name
+    return None
+
+
 def deliver_policy(sim: KheperaSim, st: Any, container: str) -> str:
     """Carrying: turn until the container is ahead (the teacher knows which bars are whose;
     the learner must tell them apart by their statistics), drive to it, let go over it."""
@@ -73,6 +91,9 @@ def deliver_policy(sim: KheperaSim, st: Any, container: str) -> str:
         return "open_gripper"
     if st[4] > 0 and facing(sim, container):  # its bar code ahead, seen by the camera
         return "forward"
+    occluder = hidden_behind(sim, container)
+    if occluder is not None and st[4] > 0 and facing(sim, occluder) and force < 250:
+        return "forward"  # hidden: drive towards what hides it, to get round it
     if force > 600 and abs(angle) < 1.2:
         return "turn_left"
     return "turn_left"
