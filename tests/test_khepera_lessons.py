@@ -1,0 +1,168 @@
+"""Khepera lessons: the declarative format, and the paper's experiments as acceptance tests.
+
+Success criteria are defined in docs/khepera-teaching.md (and ``app/khepera_eval.py``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from robota_teach.app import khepera
+from robota_teach.app.khepera_eval import evaluate_hierarchy, teaching_hierarchy
+from robota_teach.app.lessons import LESSON_DIR, builtin_lessons
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.lesson_format import parse_lesson
+from robota_teach.sim.khepera import WorldSpec
+from robota_teach.sim.khepera.teachers import option_specs
+from robota_teach.storage.store import EventStore
+
+KHEPERA_LESSONS = {"scared-of-light", "scared-of-light-flat", "tidy-up", "tidy-up-copper"}
+
+HEADER = 'name = "mine"\nrobot = "khepera"\ndescription = "d"\nworld = "empty"\nseed = 1\n'
+
+
+def lesson_path(name: str) -> Path:
+    return LESSON_DIR / f"khepera-{name}.toml"
+
+
+@pytest.fixture(scope="module")
+def taught(tmp_path_factory: pytest.TempPathFactory):
+    """One store in which every built-in Khepera lesson was run once (shared: teaching costs)."""
+    db = tmp_path_factory.mktemp("lessons") / "lessons.db"
+    with EventStore.open(str(db)) as store:
+        reports = {}
+
+        def teach(name: str) -> dict:
+            if name not in reports:
+                reports[name] = khepera.run_lesson(store, lesson_path(name), None, None)
+            return reports[name]
+
+        yield store, teach
+
+
+# ----------------------------------------------------------------------------- format
+def test_every_built_in_khepera_lesson_is_listed_and_valid() -> None:
+    listed = {h.name for h in builtin_lessons() if h.robot == "khepera"}
+    assert listed == KHEPERA_LESSONS
+    for name in KHEPERA_LESSONS:
+        path = lesson_path(name)
+        lesson = parse_lesson(path.read_text(encoding="utf-8"), path.name, option_specs())
+        assert lesson.name == name and lesson.steps and lesson.evaluation is not None
+
+
+@pytest.mark.parametrize(
+    ("body", "message"),
+    [
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"nobody\"\n",
+         r"mine.toml line 10: teach 1: field 'teacher': unknown teacher 'nobody'"),
+        ("[[teach]]\ncompetence = \"S\"\nlevel = \"sequence\"\nactions = [\"fly\"]\n",
+         r"line 10: teach 1: field 'actions': unknown action 'fly'"),
+        ("[[teach]]\ncompetence = \"forward\"\nlevel = \"task\"\nteacher = \"deliver\"\n",
+         r"line 8: teach 1: field 'competence': .*primitive name"),
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"plan\"\nteacher = \"deliver\"\n",
+         r"line 9: teach 1: field 'level': unknown level 'plan'"),
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
+         "options = { container = \"fridge\" }\n",
+         r"line 11: teach 1: field 'container': must be one of \['basket', 'cupboard'\]"),
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
+         "episodes = 0\n", r"line 11: teach 1: field 'episodes': must be between"),
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\ncolour = 1\n",
+         r"line 11: teach 1: field 'colour': unknown field"),
+        ("", r"missing required field 'teach'"),
+        ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
+         "[evaluation]\ncriterion = \"tidy\"\n",
+         r"line 12: evaluation: field 'criterion': must be one of"),
+        ("teach = [\n", r"mine.toml: not valid TOML"),
+    ],
+)
+def test_lesson_errors_name_the_line_and_the_field(body: str, message: str) -> None:
+    with pytest.raises(ValidationError, match=message):
+        parse_lesson(HEADER + "\n" + body, "mine.toml", option_specs())
+
+
+def test_a_wrong_robot_or_a_bad_inline_world_is_refused(store: EventStore,
+                                                        tmp_path: Path) -> None:
+    with pytest.raises(ValidationError, match="line 2: field 'robot'"):
+        parse_lesson(HEADER.replace('"khepera"', '"robota"'), "x.toml", option_specs())
+    path = tmp_path / "world.toml"
+    path.write_text(HEADER.replace('world = "empty"\n', "") +
+                    "[world]\narena = { width = -1.0, height = 5.0 }\n"
+                    "robot = { x = 1.0, y = 1.0 }\n"
+                    "[[teach]]\ncompetence = \"S\"\nlevel = \"sequence\"\n"
+                    "actions = [\"forward\"]\n", encoding="utf-8")
+    with pytest.raises(ValidationError, match=r"world.toml: \[world\]: .*arena.width"):
+        khepera.run_lesson(store, path, None, None)
+    assert store.list_sessions() == []
+
+
+def test_a_user_lesson_runs_and_reports_the_effort(store: EventStore, tmp_path: Path) -> None:
+    path = tmp_path / "mine.toml"
+    path.write_text(HEADER.replace('"empty"', '"light-room"') +
+                    "[[teach]]\ncompetence = \"Back\"\nlevel = \"sequence\"\n"
+                    "actions = [\"backward\", \"backward\"]\n\n"
+                    "[[teach]]\ncompetence = \"Avoid\"\nlevel = \"task\"\n"
+                    "teacher = \"avoid-obstacles\"\nepisodes = 4\nk = 1\n", encoding="utf-8")
+    report = khepera.run_lesson(store, path, "mine-1", 9)
+    assert report["session"] == "mine-1" and report["seed"] == 9
+    assert report["effort"]["Back"] == {"moulding_steps": 2, "scaffolds": 0, "episodes": 1}
+    assert report["effort"]["Avoid"]["episodes"] == 4
+    assert report["totals"]["episodes"] == 5
+    h = teaching_hierarchy(store, "mine-1")[1]
+    assert h.tables["Avoid"].k == 1 and h.competences["Back"].steps == ("backward",) * 2
+
+
+# ------------------------------------------------------------------------- determinism
+def test_same_lesson_and_seed_give_identical_events_and_evaluation(tmp_path: Path) -> None:
+    payloads, results = [], []
+    for run in ("a", "b"):
+        with EventStore.open(str(tmp_path / f"{run}.db")) as store:
+            khepera.run_lesson(store, lesson_path("scared-of-light-flat"), "s", None)
+            payloads.append([(r.event_type, r.payload, r.tick) for r in store.read_raw("s")])
+            results.append(khepera.evaluate(store, "s", None, 6, 11))
+    assert payloads[0] == payloads[1] and len(payloads[0]) > 1000
+    assert results[0] == results[1]
+
+
+# -------------------------------------------------------------------------- acceptance
+@pytest.mark.parametrize("lesson", ["scared-of-light", "scared-of-light-flat"])
+def test_scared_of_light_succeeds_in_90_percent_of_50_worlds(taught, lesson: str) -> None:
+    store, teach = taught
+    report = teach(lesson)
+    result = khepera.evaluate(store, report["session"], None, 50, 0)
+    assert result["trials"] == 50 and result["criterion"] == "scared-of-light"
+    assert result["success_rate"] >= 0.9, result
+    assert result["collisions"] >= 0 and "trials_with_collisions" in result
+    if lesson == "scared-of-light":
+        assert set(report["effort"]) == {"AvoidObstacles", "ScaredOfLight"}
+        assert report["top"] == "ScaredOfLight"
+    else:
+        assert set(report["effort"]) == {"ScaredOfLight"}
+
+
+def test_tidy_up_puts_every_plastic_object_in_the_basket_in_80_percent(taught) -> None:
+    store, teach = taught
+    report = teach("tidy-up")
+    assert {"GripperOpenArmDown", "Grab", "GripperOpenArmUp", "FindObject",
+            "MoveToBasketDropObject", "TidyUp"} == set(report["effort"])
+    h = teaching_hierarchy(store, report["session"])[1]
+    assert h.competences["TidyUp"].negatives[-1][1] == "GripperOpenArmUp"  # dropped object
+    result = khepera.evaluate(store, report["session"], None, 30, 0)
+    assert result["criterion"] == "tidy-up" and result["success_rate"] >= 0.8, result
+
+
+@pytest.mark.slow
+def test_copper_extension_succeeds_and_tidy_up_still_works(taught) -> None:
+    store, teach = taught
+    report = teach("tidy-up-copper")
+    session = report["session"]
+    info, h = teaching_hierarchy(store, session)
+    negatives = h.competences["TidyUp"].negatives
+    assert ("MoveToCupDropObject", "MoveToBasketDropObject") in negatives
+    assert ("MoveToBasketDropObject", "MoveToCupDropObject") in negatives
+    both = khepera.evaluate(store, session, None, 30, 0)
+    assert both["criterion"] == "tidy-up-copper" and both["success_rate"] >= 0.8, both
+    world = WorldSpec.from_dict(info.settings["world"])
+    alone = evaluate_hierarchy(h, "TidyUp", "tidy-up", world, 30, 0, 4000)
+    assert alone["success_rate"] >= 0.8, alone
