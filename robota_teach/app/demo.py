@@ -31,20 +31,19 @@ class Experiment:
 
 
 EXPERIMENTS = (
-    Experiment("scared-of-light", "Khepera: Scared of Light, avoid sub-task first",
-               "taught by moulding and scaffolding; executed successfully", trials=50, seed=100),
+    Experiment("scared-of-light", "Khepera: Scared of Light, avoid task first",
+               "succeeded (qualitative)", trials=50, seed=100),
     Experiment("scared-of-light-flat", "Khepera: Scared of Light, one behaviour",
-               "taught with no segmentation; executed successfully", trials=50, seed=200),
-    Experiment("tidy-up", "Khepera: Tidy Up (plastic to the basket)",
-               "7 steps, <= 3 scaffolds per task, <= 15 moulding steps per scaffold; "
-               "executed successfully", trials=30, seed=300),
+               "succeeded (qualitative)", trials=50, seed=200),
+    Experiment("tidy-up", "Khepera: Tidy Up, plastic to the basket",
+               "7 steps; <= 3 scaffolds per task, <= 15 mouldings per scaffold; succeeded",
+               trials=30, seed=300),
     Experiment("tidy-up-copper", "Khepera: Tidy Up + copper to the cupboard",
-               "new task MoveToCupDropObject and 2 negative examples; executed successfully",
-               trials=30, seed=400),
-    Experiment("robota-sequences", "Robota: eight action sequences on keys",
-               "each sequence learned after 1 to 3 trials; complete success"),
+               "1 new task, 2 negative examples; succeeded", trials=30, seed=400),
+    Experiment("robota-sequences", "Robota: 8 action sequences on keys",
+               "each learned in 1-3 trials; complete success"),
     Experiment("robota-sentences", "Robota: proto-sentences",
-               "sentences retrieved by touch or movement, words in grammatical order"),
+               "retrieved in grammatical order"),
 )
 
 
@@ -125,11 +124,13 @@ def _exists(store: EventStore, name: str) -> bool:
 
 NEXT_COMMANDS = (
     "robota-teach sessions list",
-    "robota-teach memory show demo-tidy-up PickUpObject",
-    "robota-teach memory query demo-scared-of-light Avoid --state 'repulsive_force=800'",
-    "robota-teach drama show demo-robota-sequences",
+    "robota-teach memory show demo-tidy-up FindObject",
+    "robota-teach memory query demo-scared-of-light AvoidObstacles --state "
+    "'repulsive_force=800,repulsive_angle=0'",
+    "robota-teach memory diff demo-tidy-up demo-tidy-up-copper TidyUp",
+    "robota-teach run demo-tidy-up --plot path.png",
+    "robota-teach drama show demo-robota-sequences --plot heatmap.png",
     "robota-teach run demo-robota-sequences --trigger key:2 --plot retrieval.png",
-    "robota-teach run demo-scared-of-light --plot path.png",
-    "robota-teach replay demo-tidy-up --verify",
+    "robota-teach replay demo-robota-sentences --verify",
     "robota-teach check",
 )

@@ -50,8 +50,15 @@ def summary_table(results: list[ExperimentResult]) -> Table:
     return table
 
 
+EFFORT_WORDS = {"competences": "competences", "episodes": "episodes",
+                "moulding_steps": "mouldings", "scaffolds": "scaffolds",
+                "demonstrations": "demonstrations", "key_presses": "key presses",
+                "max_trials_per_item": "trials per item at most", "seconds": "s of robot time"}
+
+
 def effort_text(effort: dict[str, Any]) -> str:
-    parts = [f"{v} {k.replace('_', ' ')}" for k, v in effort.items() if isinstance(v, int | float)]
+    parts = [f"{v:g} {EFFORT_WORDS.get(k, k.replace('_', ' '))}" for k, v in effort.items()
+             if isinstance(v, int | float)]
     return ", ".join(parts) if parts else "-"
 
 
@@ -60,7 +67,7 @@ def success_text(evaluation: dict[str, Any]) -> str:
     rate = evaluation.get("success_rate")
     text = f"{successes}/{trials} ({100 * rate:.0f}%)" if rate is not None else "-"
     if "max_delay_error_ticks" in evaluation:
-        text += f", delays within {evaluation['max_delay_error_ticks']} tick(s)"
+        text += f", delays off by <= {evaluation['max_delay_error_ticks']} tick"
     if "collisions" in evaluation:
         text += f", {evaluation['collisions']} collisions"
     return text

@@ -47,11 +47,14 @@ def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
     if as_json:
         print_json(rows)
         return
-    table = Table("name", "robot", "kind", "seed", "events", "created")
+    table = Table(title=f"{len(rows)} session(s)")
+    table.add_column("name", no_wrap=True)
+    for column in ("robot", "kind", "events"):
+        table.add_column(column, no_wrap=True)
+    table.add_column("created", no_wrap=True)
     for r in rows:
-        kind = r["kind"] if not r["parent"] else f"{r['kind']} of {r['parent']}"
-        table.add_row(r["name"], r["robot"], kind, str(r["seed"]), str(r["events"]),
-                      r["created_at"][:19])
+        table.add_row(r["name"], r["robot"], r["kind"], str(r["events"]),
+                      r["created_at"][:16].replace("T", " "))
     console.print(table)
 
 
