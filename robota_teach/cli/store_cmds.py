@@ -54,7 +54,7 @@ def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
     table.add_column("created", no_wrap=True)
     for r in rows:
         table.add_row(r["name"], r["robot"], r["kind"], str(r["events"]),
-                      r["created_at"][:16].replace("T", " "))
+                      r["created_at"][:16].replace("T", " ")[2:])
     console.print(table)
 
 
