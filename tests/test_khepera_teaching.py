@@ -271,3 +271,12 @@ def test_bad_input_leaves_the_store_unchanged(store: EventStore, tmp_path: Path)
     with pytest.raises(ValidationError, match=r"bad.toml line 10: teach 1: field 'teacher'"):
         khepera.run_lesson(store, bad, None, None)
     assert store.event_counts() == before
+
+
+def test_a_checkpoint_continues_the_fold_exactly() -> None:
+    events = [*demo_events(), MemoryKSet("Main", 1)]
+    for split in range(len(events) + 1):
+        restored = Hierarchy.from_state(rebuild(events[:split]).to_state())
+        for event in events[split:]:
+            restored.apply(event)
+        assert restored.to_state() == rebuild(events).to_state()

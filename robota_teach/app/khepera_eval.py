@@ -158,16 +158,17 @@ def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: 
     if criterion == "tidy-up":  # Tidy Up on its own: only plastic canisters to tidy
         template = replace(template, objects=tuple(o for o in template.objects
                                                    if o.material == "plastic"))
-    successes = collisions = collided_trials = capped = 0
-    stalled = 0
+    successes = collisions = blocked = collided_trials = capped = stalled = 0
     for i in range(trials):
         rng = np.random.default_rng([seed, i])
         spec = random_world(template, rng, **opts)
-        ok, trace, _, _ = run_trial(h, spec, int(rng.integers(2**31)), competence, budget,
-                                    criterion)
+        ok, trace, world, _ = run_trial(h, spec, int(rng.integers(2**31)), competence, budget,
+                                        criterion)
+        bumps = world.sim.collisions()
         successes += ok
-        collisions += trace.collisions
-        collided_trials += trace.collisions > 0
+        collisions += bumps
+        blocked += trace.collisions
+        collided_trials += bumps > 0
         capped += trace.capped_tasks
         stalled += trace.reason == "stalled"
     return {
@@ -177,6 +178,7 @@ def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: 
         "successes": successes,
         "success_rate": successes / trials,
         "collisions": collisions,
+        "blocked_steps": blocked,
         "trials_with_collisions": collided_trials,
         "capped_tasks": capped,
         "stalled": stalled,
@@ -204,7 +206,8 @@ def run_session(store: EventStore, session: str, competence: str | None, world: 
     spec = load_world(world) if world else WorldSpec.from_dict(info.settings["world"])
     criterion = criterion_of(info, spec)
     ok, trace, pw, extra = run_trial(h, spec, seed, label, steps, criterion)
-    summary = {"criterion": criterion, "success": ok, "collisions": trace.collisions,
+    summary = {"criterion": criterion, "success": ok, "collisions": pw.sim.collisions(),
+               "blocked_steps": trace.collisions,
                "capped_tasks": trace.capped_tasks, **extra,
                "start": _pose(pw.path[0]), "end": _pose(pw.path[-1]),
                "contents": {c.name: [o.id for o in pw.sim.objects_in(c.name)]

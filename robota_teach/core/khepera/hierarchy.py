@@ -216,6 +216,38 @@ class Hierarchy:
             comp.uses.add(row_label)
 
     # ------------------------------------------------------------- checkpoints
+    def to_state(self) -> dict[str, Any]:
+        """Everything the fold holds, JSON-able: ``from_state(h.to_state())`` continues the
+        fold exactly where ``h`` was (a projection checkpoint)."""
+        return {
+            "competences": {k: c.to_dict() for k, c in sorted(self.competences.items())},
+            "tables": {k: t.to_state() for k, t in sorted(self.tables.items())},
+            "effort": self.effort_dict(),
+            "k_of": dict(sorted(self.k_of.items())),
+            "active": self.active,
+            "active_level": self.active_level,
+            "top": self.top,
+            "events_applied": self.events_applied,
+            "pending_steps": list(self._pending_steps),
+            "pending_scaffolds": self._pending_scaffolds,
+        }
+
+    @classmethod
+    def from_state(cls, data: dict[str, Any]) -> Hierarchy:
+        h = cls()
+        for label, c in data["competences"].items():
+            h.competences[label] = Competence(
+                c["label"], c["level"], tuple(c["steps"]), c["rows"], c["goals"],
+                [(a, b) for a, b in c["negatives"]], set(c["uses"]))
+        h.tables = {k: MemoryTable.from_state(v) for k, v in data["tables"].items()}
+        h.effort = {k: Effort(**v) for k, v in data["effort"].items()}
+        h.k_of = {k: int(v) for k, v in data.get("k_of", {}).items()}
+        h.active, h.active_level, h.top = data["active"], data["active_level"], data["top"]
+        h.events_applied = int(data["events_applied"])
+        h._pending_steps = list(data["pending_steps"])
+        h._pending_scaffolds = int(data["pending_scaffolds"])
+        return h
+
     def summary(self) -> dict[str, Any]:
         """A JSON-able description of the hierarchy (for show commands and equality tests)."""
         return {

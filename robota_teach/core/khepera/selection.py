@@ -56,6 +56,7 @@ class Trace:
 
     @property
     def collisions(self) -> int:
+        """Steps whose motion was blocked by contact (a long push counts every step)."""
         return sum(1 for s in self.steps if s.collided)
 
 
