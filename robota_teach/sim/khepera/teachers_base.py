@@ -23,10 +23,7 @@ from robota_teach.sim.khepera import body as B
 from robota_teach.sim.khepera.sim import KheperaSim
 from robota_teach.sim.khepera.world import WorldSpec
 
-FRONT_BLOCKED = 200  # a front IR reading above this (about 4.5 cm) means "obstacle ahead"
-REAR_BLOCKED = 200
-CLEAR = 90  # every watched reading below this (about 7 cm) means "clear again"
-MAX_TURNS = 60
+MAX_TURNS = 60  # most turns a teacher moulds to clear the way (more than a full circle)
 
 
 class TeachingOps(Protocol):
@@ -75,30 +72,6 @@ class Teacher:
 
 
 # ----------------------------------------------------------------------- sensing helpers
-def ir(sim: KheperaSim) -> list[int]:
-    return list(sim.sensors()["ir_proximity"])
-
-
-def front(sim: KheperaSim) -> int:
-    p = ir(sim)
-    return max(p[1], p[2], p[3], p[4])
-
-
-def rear(sim: KheperaSim) -> int:
-    p = ir(sim)
-    return max(p[6], p[7])
-
-
-def away_turn(sim: KheperaSim, behind: bool = False) -> str:
-    """The turn that takes the robot's front (or back) away from the nearer obstacles."""
-    p = ir(sim)
-    left, right = p[0] + p[1] + p[2], p[3] + p[4] + p[5]
-    if behind:
-        left, right = p[7] + p[0], p[6] + p[5]
-        return "turn_left" if left > right else "turn_right"
-    return "turn_right" if left >= right else "turn_left"
-
-
 def lamp_bearing(sim: KheperaSim, pose: Any = None) -> float | None:
     """Bearing of the lit lamp from the robot's heading (radians, + left), None when off."""
     spec = sim.spec
