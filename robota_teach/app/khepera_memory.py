@@ -7,7 +7,6 @@ from typing import Any
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent
-from robota_teach.core.khepera.competences import Competence, Effort
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.memory import MemoryTable
 from robota_teach.core.memory_events import MemoryTableImported
@@ -38,12 +37,12 @@ class KheperaMemoryAdapter:
         return state
 
     def dump(self, state: KheperaMemory) -> dict[str, Any]:
-        return {"hierarchy": dump_hierarchy(state.hierarchy),
+        return {"hierarchy": state.hierarchy.to_state(),
                 "imported": {k: t.to_state() for k, t in sorted(state.imported.items())}}
 
     def load(self, data: dict[str, Any]) -> KheperaMemory:
         imported = {k: MemoryTable.from_state(v) for k, v in data["imported"].items()}
-        return KheperaMemory(load_hierarchy(data["hierarchy"]), imported)
+        return KheperaMemory(Hierarchy.from_state(data["hierarchy"]), imported)
 
 
 ADAPTER = KheperaMemoryAdapter()
@@ -59,33 +58,3 @@ def _import_rows(state: KheperaMemory, event: MemoryTableImported) -> None:
     elif table.feature_names != tuple(event.feature_names):
         raise ValidationError(f"table {event.competence!r} has other features")
     table.add_many(event.rows, event.labels)
-
-
-def dump_hierarchy(h: Hierarchy) -> dict[str, Any]:
-    return {
-        "competences": {k: c.to_dict() for k, c in sorted(h.competences.items())},
-        "tables": {k: t.to_state() for k, t in sorted(h.tables.items())},
-        "effort": h.effort_dict(),
-        "active": h.active,
-        "active_level": h.active_level,
-        "top": h.top,
-        "events_applied": h.events_applied,
-        "pending_steps": list(h._pending_steps),
-        "pending_scaffolds": h._pending_scaffolds,
-    }
-
-
-def load_hierarchy(data: dict[str, Any]) -> Hierarchy:
-    h = Hierarchy()
-    for label, c in data["competences"].items():
-        h.competences[label] = Competence(
-            c["label"], c["level"], tuple(c["steps"]), c["rows"], c["goals"],
-            [(a, b) for a, b in c["negatives"]], set(c["uses"]),
-        )
-    h.tables = {k: MemoryTable.from_state(v) for k, v in data["tables"].items()}
-    h.effort = {k: Effort(**v) for k, v in data["effort"].items()}
-    h.active, h.active_level, h.top = data["active"], data["active_level"], data["top"]
-    h.events_applied = data["events_applied"]
-    h._pending_steps = list(data["pending_steps"])
-    h._pending_scaffolds = data["pending_scaffolds"]
-    return h
