@@ -19,6 +19,7 @@ from robota_teach.core.khepera.events import (
     GoalMarked,
     LearningStarted,
     LearningStopped,
+    MemoryKSet,
     PrimitiveMoulded,
     ScaffoldChanged,
 )
@@ -43,6 +44,8 @@ def episode(draw: st.DrawFn) -> list[Any]:
     if level == "task":
         events.append(GoalMarked(draw(STATE)))
     events.append(LearningStopped(label))
+    if draw(st.integers(0, 3)) == 0:
+        events.append(MemoryKSet(label, draw(st.integers(1, 5))))
     return events
 
 
