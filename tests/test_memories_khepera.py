@@ -172,3 +172,22 @@ def test_rebuild_gives_the_projection_back(live_store, db_path) -> None:
     assert cli(db_path, "check").exit_code == 0
     with open_store(str(db_path)) as fresh:
         assert projections_of(fresh).state_at("s")[0].hierarchy.summary() == before
+
+
+def test_run_uses_the_memory_without_a_retracted_episode(live_store, db_path) -> None:
+    khepera.new_session(live_store, "r", 3, "empty")
+    teach_episode(live_store, "r", "Go", ["forward"] * 4, level="behaviour", goal=False)
+    start = live_store.head_position() + 1
+    teach_episode(live_store, "r", "Go", ["turn_left"] * 8, level="behaviour", goal=False)
+    end = live_store.head_position()
+
+    def first_actions() -> list[str]:
+        result = cli(db_path, "run", "r", "--steps", "5", "--json")
+        assert result.exit_code == 0, result.stderr
+        run = json.loads(result.stdout)["run"]
+        steps = [e for e in live_store.read_stream(run) if e.event_type == "RunStepped"]
+        return [e.event.chain[-1] for e in steps]
+
+    before = first_actions()
+    assert cli(db_path, "retract", "r", "--from", str(start), "--to", str(end)).exit_code == 0
+    assert set(first_actions()) == {"forward"} != set(before)

@@ -19,11 +19,12 @@ from typing import Any
 
 import numpy as np
 
+from robota_teach.app.database import projections_of
 from robota_teach.app.khepera_world import World
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import NewEvent
 from robota_teach.core.khepera.events import RunFinished, RunStepped
-from robota_teach.core.khepera.hierarchy import Hierarchy, rebuild
+from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.lesson_format import CRITERIA
 from robota_teach.core.khepera.selection import Executor, Trace
 from robota_teach.sim.khepera import Pose, WorldSpec, load_world, plot_run, random_world
@@ -59,7 +60,9 @@ def teaching_hierarchy(store: EventStore, session: str) -> tuple[SessionInfo, Hi
     if info.kind != "teaching":
         raise ValidationError(f"session {session!r} is a recorded {info.kind}; give the "
                               "teaching session")
-    return info, rebuild(store.read_stream(session))
+    # The session's memory projection: retracted demonstrations are left out of it.
+    state, _ = projections_of(store).state_at(session)
+    return info, state.hierarchy
 
 
 def pick_competence(h: Hierarchy, competence: str | None) -> str:
