@@ -152,7 +152,6 @@ def test_tidy_up_puts_every_plastic_object_in_the_basket_in_80_percent(taught) -
     assert result["criterion"] == "tidy-up" and result["success_rate"] >= 0.8, result
 
 
-@pytest.mark.slow
 def test_tidy_up_still_works_after_the_copper_extension(taught) -> None:
     store, teach = taught
     session = teach("tidy-up-copper")["session"]
@@ -165,10 +164,6 @@ def test_tidy_up_still_works_after_the_copper_extension(taught) -> None:
     assert alone["success_rate"] >= 0.8, alone
 
 
-@pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="the copper extension reaches 70 % (seed 0) to 90 % "
-                   "(seed 1) of 30 worlds, short of 80 % on every seed: FindObject search loops "
-                   "and deliveries blocked by the other canister (docs/khepera-teaching.md)")
 def test_copper_extension_puts_plastic_and_copper_away_in_80_percent(taught) -> None:
     store, teach = taught
     session = teach("tidy-up-copper")["session"]

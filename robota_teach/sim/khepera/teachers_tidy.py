@@ -32,9 +32,9 @@ def find_policy(st: Any) -> str:
     (always left when it is dead ahead), turn towards a faint IR blob ahead that shows no bar
     code (a canister, not a container), else drive forward."""
     force, angle = st[0], st[1]
-    if (force > 600 and abs(angle) < 2.3) or (force > 250 and 1.0 <= abs(angle) < 2.3):
-        return "turn_right" if angle > 0.3 else "turn_left"
-    if 25 < force < 320 and 0.1 < abs(angle) < 1.0 and st[4] == 0:
+    if (force > 600 and abs(angle) < 2.3) or (force > 200 and 1.0 <= abs(angle) < 2.3):
+        return "turn_right" if angle > 0.8 else "turn_left"
+    if 25 < force < 250 and 0.1 < abs(angle) < 1.0 and st[4] == 0:
         return "turn_left" if angle > 0 else "turn_right"
     return "forward"
 
