@@ -191,3 +191,18 @@ def test_run_uses_the_memory_without_a_retracted_episode(live_store, db_path) ->
     before = first_actions()
     assert cli(db_path, "retract", "r", "--from", str(start), "--to", str(end)).exit_code == 0
     assert set(first_actions()) == {"forward"} != set(before)
+
+
+def test_a_khepera_table_exports_its_state_feature_names(live_store, db_path, tmp_path) -> None:
+    small_session(live_store)
+    out = tmp_path / "wander.data"
+    assert cli(db_path, "memory", "export", "s", "Wander", "--format", "c45", "-o",
+               str(out)).exit_code == 0
+    names = out.with_suffix(".names").read_text(encoding="utf-8")
+    for feature in STATE_FEATURES:
+        assert f"{feature}:" in names
+    assert len(out.read_text(encoding="utf-8").splitlines()) == 5
+    assert cli(db_path, "memory", "import", str(out), "--session", "copy",
+               "--competence", "Wander").exit_code == 0
+    shown = json.loads(cli(db_path, "memory", "show", "copy", "Wander", "--json").stdout)
+    assert list(shown["weights"]) == sorted(STATE_FEATURES)  # names came from the .names file
