@@ -163,3 +163,12 @@ def test_db_from_environment(filled_db: Path, monkeypatch: pytest.MonkeyPatch) -
     monkeypatch.setenv("ROBOTA_TEACH_DB", str(filled_db))
     result = CliRunner().invoke(app, ["sessions", "list", "--json"])
     assert [s["name"] for s in json.loads(result.stdout)] == ["teach-1", "teach-2"]
+
+
+def test_a_khepera_session_starts_in_the_default_world(tmp_path: Path) -> None:
+    db = tmp_path / "k.db"
+    result = cli(db, "session", "new", "k", "--robot", "khepera")
+    assert result.exit_code == 0, result.stderr
+    shown = json.loads(cli(db, "sessions", "show", "k", "--json").stdout)
+    assert shown["settings"]["world_name"] == "obstacle-room"
+    assert cli(db, "mould", "k", "forward").exit_code == 0

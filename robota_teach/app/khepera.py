@@ -19,7 +19,7 @@ from robota_teach.core.khepera.events import LEVELS
 from robota_teach.sim.khepera import load_world
 from robota_teach.storage.store import EventStore, SessionInfo
 
-DEFAULT_WORLD = "arena"
+DEFAULT_WORLD = "obstacle-room"
 Progress = Callable[[str, int, int], None]
 
 SCAFFOLD_ALIASES = {
