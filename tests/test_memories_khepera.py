@@ -206,3 +206,18 @@ def test_a_khepera_table_exports_its_state_feature_names(live_store, db_path, tm
                "--competence", "Wander").exit_code == 0
     shown = json.loads(cli(db_path, "memory", "show", "copy", "Wander", "--json").stdout)
     assert list(shown["weights"]) == sorted(STATE_FEATURES)  # names came from the .names file
+
+
+def test_teaching_after_a_retraction_no_longer_offers_the_retracted_competence(
+    live_store, db_path
+) -> None:
+    khepera.new_session(live_store, "t", 2, "empty")
+    start = live_store.head_position() + 1
+    teach_episode(live_store, "t", "Wrong", ["forward", "turn_left"], level="sequence",
+                  goal=False)
+    end = live_store.head_position()
+    assert cli(db_path, "retract", "t", "--from", str(start), "--to", str(end)).exit_code == 0
+    result = cli(db_path, "mould", "t", "Wrong")
+    assert result.exit_code == 1 and "unknown action 'Wrong'" in result.stderr
+    assert cli(db_path, "mould", "t", "forward").exit_code == 0
+    assert cli(db_path, "replay", "t", "--verify").exit_code == 0

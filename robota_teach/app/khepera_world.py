@@ -28,6 +28,7 @@ from robota_teach.core.khepera.events import (
 )
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import Executor
+from robota_teach.core.retraction import active_retractions
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.khepera import (
     DEFAULT_BARCODES,
@@ -121,6 +122,9 @@ class TeachingSession:
         self.version = len(stored)
         self.new_events: list[NewEvent] = []
         self.lesson_k: int | None = None
+        # Retracted events still happened to the world, but the hierarchy (what was learned,
+        # which validates and executes new commands) leaves them out, as the projection does.
+        self._retracted = list(active_retractions(stored).values())
         for item in stored[1:]:
             self._replay(item)
 
@@ -135,7 +139,8 @@ class TeachingSession:
             self._check_state(item, ev.state)
         elif isinstance(ev, ScaffoldChanged):
             self.world.scaffold(ev.change, dict(ev.details))
-        self.hierarchy.apply(item)
+        if not any(lo <= item.position <= hi for lo, hi in self._retracted):
+            self.hierarchy.apply(item)
 
     def _check_state(self, item: StoredEvent, stored: tuple[float, ...]) -> None:
         if tuple(stored) != self.world.state:
