@@ -26,20 +26,20 @@ class Experiment:
     title: str
     paper: str
     trials: int = 0
-    seed: int = 0
+    seed: int = 0  # evaluate's default, so `evaluate demo-... --trials N` shows the same figure
     trigger: str = "key:1"
 
 
 EXPERIMENTS = (
     Experiment("scared-of-light", "Khepera: Scared of Light, avoid task first",
-               "succeeded (qualitative)", trials=50, seed=100),
+               "succeeded (qualitative)", trials=50),
     Experiment("scared-of-light-flat", "Khepera: Scared of Light, one behaviour",
-               "succeeded (qualitative)", trials=50, seed=200),
+               "succeeded (qualitative)", trials=50),
     Experiment("tidy-up", "Khepera: Tidy Up, plastic to the basket",
                "7 steps; <= 3 scaffolds per task, <= 15 mouldings per scaffold; succeeded",
-               trials=30, seed=300),
+               trials=30),
     Experiment("tidy-up-copper", "Khepera: Tidy Up + copper to the cupboard",
-               "1 new task, 2 negative examples; succeeded", trials=30, seed=400),
+               "1 new task, 2 negative examples; succeeded", trials=30),
     Experiment("robota-sequences", "Robota: 8 action sequences on keys",
                "each learned in 1-3 trials; complete success"),
     Experiment("robota-sentences", "Robota: proto-sentences",
