@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
-import importlib
 from typing import Annotated
 
 import typer
 
-from robota_teach.cli import maintenance_cmds, store_cmds, teach_cmds
+from robota_teach.cli import (
+    demo_cmds,
+    khepera_cmds,
+    maintenance_cmds,
+    memory_cmds,
+    robota_cmds,
+    store_cmds,
+    teach_cmds,
+)
 from robota_teach.cli.context import DB_ENV, DEFAULT_DB
 from robota_teach.cli.framework import VersionFlag, new_typer
 
@@ -32,12 +39,6 @@ def main(
     ctx.obj = {"db": db}
 
 
-store_cmds.register(app)
-teach_cmds.register(app)
-maintenance_cmds.register(app)
-for _module in ("khepera_cmds", "robota_cmds", "memory_cmds", "demo_cmds"):
-    try:
-        importlib.import_module(f"robota_teach.cli.{_module}").register(app)
-    except ModuleNotFoundError as exc:  # a command group not built yet
-        if exc.name != f"robota_teach.cli.{_module}":
-            raise
+for module in (demo_cmds, teach_cmds, khepera_cmds, robota_cmds, memory_cmds,
+               maintenance_cmds, store_cmds):
+    module.register(app)
