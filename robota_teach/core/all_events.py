@@ -2,13 +2,4 @@
 
 from __future__ import annotations
 
-import importlib
-
-from robota_teach.core import memory_events, retraction, session  # noqa: F401  (register events)
-
-for _package in ("robota_teach.core.khepera", "robota_teach.core.robota"):
-    try:
-        importlib.import_module(_package)
-    except ModuleNotFoundError as exc:  # a robot package not built yet
-        if exc.name != _package:
-            raise
+from robota_teach.core import khepera, memory_events, retraction, robota, session  # noqa: F401
