@@ -87,7 +87,7 @@ def run_experiment(store: EventStore, experiment: Experiment,
     name = session_name(experiment)
     reused = _exists(store, name)
     if not reused:
-        module.run_lesson(store, header.path, name, None, progress=None)
+        module.run_lesson(store, header.path, name, None, progress=_within(progress, experiment))
     effort = teaching_effort(store, name, header.robot)
     if header.robot == "khepera":
         evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
@@ -112,6 +112,17 @@ def teaching_effort(store: EventStore, session: str, robot: str) -> dict[str, An
     effort = dict(completed[-1].effort)  # type: ignore[attr-defined]
     keep = ("demonstrations", "key_presses", "max_trials_per_item", "seconds")
     return {key: effort[key] for key in keep if key in effort}
+
+
+def _within(progress: Progress | None, experiment: Experiment) -> Progress | None:
+    """Report a lesson's own progress under the experiment's title."""
+    if progress is None:
+        return None
+
+    def report(stage: str, done: int, total: int) -> None:
+        progress(f"{experiment.title}: {stage}", done, total)
+
+    return report
 
 
 def _exists(store: EventStore, name: str) -> bool:
