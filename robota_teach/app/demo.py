@@ -91,7 +91,8 @@ def run_experiment(store: EventStore, experiment: Experiment,
     effort = teaching_effort(store, name, header.robot)
     if header.robot == "khepera":
         evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
-        run = module.run(store, name, None, None, experiment.seed, 400, None)
+        steps = int(store.get_session(name).settings.get("evaluation", {}).get("steps") or 400)
+        run = module.run(store, name, None, None, experiment.seed, steps, None)
     else:
         evaluation = module.evaluate(store, name)
         run = module.run(store, name, experiment.trigger, None)

@@ -226,7 +226,7 @@ def run_session(store: EventStore, session: str, competence: str | None, world: 
                                    store.stream_version(session)},
                          first_events=events)
     if plot is not None:
-        plot_run(spec, pw.path, str(plot), title=f"{session}: {label} (seed {seed})")
+        plot_run(pw.sim.spec, pw.path, str(plot), title=f"{session}: {label} (seed {seed})")
     return {"run": name, "session": session, "competence": label, "steps": len(trace.steps),
             "reason": trace.reason, **summary, "plot": str(plot) if plot else None}
 

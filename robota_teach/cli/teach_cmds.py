@@ -21,6 +21,7 @@ lesson_app = new_typer("List and run built-in or user-written lessons.")
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 ProgressFn = Callable[[str, int, int], None]
+DEFAULT_STEPS = 400
 
 
 def register(app: typer.Typer) -> None:
@@ -100,7 +101,8 @@ def run(
     ] = None,
     world: Annotated[str | None, typer.Option("--world", help="Khepera: world to run in.")] = None,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the run's world.")] = 0,
-    steps: Annotated[int, typer.Option("--steps", min=1, help="Khepera: step budget.")] = 400,
+    steps: Annotated[int | None, typer.Option(
+        "--steps", min=1, help="Khepera: step budget (default: the lesson's, else 400).")] = None,
     trigger: Annotated[
         str | None, typer.Option("--trigger", help="Robota: key:K, touch:SWITCH or show:MOVE.")
     ] = None,
@@ -114,7 +116,8 @@ def run(
     if info.robot == "khepera":
         if trigger is not None:
             raise ValidationError("--trigger applies to a robota session only")
-        result = module.run(store, session, competence, world, seed, steps, plot)
+        budget = steps or int(info.settings.get("evaluation", {}).get("steps") or DEFAULT_STEPS)
+        result = module.run(store, session, competence, world, seed, budget, plot)
     else:
         if trigger is None:
             raise ValidationError("a robota run needs --trigger key:K, touch:SWITCH or show:MOVE")
