@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Sequence
 from typing import Any, Protocol
 
-from robota_teach.core.events import StoredEvent, canonical_json
+from robota_teach.core.events import StoredEvent
 from robota_teach.core.retraction import BOOKKEEPING, active_retractions, effective_events
 
 Progress = Callable[[int, int], None]
@@ -59,10 +59,6 @@ def fold_tail(adapter: FoldAdapter, state: Any, history: Sequence[StoredEvent],
         elif not any(lo <= stored.position <= hi for lo, hi in ranges):
             state = adapter.apply(state, stored)
     return state
-
-
-def same_state(adapter: FoldAdapter, a: Any, b: Any) -> bool:
-    return canonical_json(adapter.dump(a)) == canonical_json(adapter.dump(b))
 
 
 def first_difference(left: Any, right: Any, path: str = "") -> str | None:

@@ -26,7 +26,6 @@ MODALITIES = ("ir", "switch", "tilt", "key", "motor")
 MOVES = ("hand-left", "hand-right", "look-left", "look-right")
 DEFAULT_KEYS = 8
 TICK_MS = 50  # one tick of the detectors and the network, in milliseconds of robot time
-TRIGGER_KINDS = ("key", "touch", "show", "tilt")
 MAX_KEYS = 256
 
 # The demonstrator's movement -> the receptor it lights. Facing the doll, the demonstrator's

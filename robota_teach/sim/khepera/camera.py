@@ -84,13 +84,6 @@ class CameraFrame:
                     flags[i] = 49
         return bytes(flags)
 
-    def darkest(self) -> int:
-        if self._base is None and self._bytes is None:
-            at = self._at
-            low = min(self._noise[at:at + _NPIX]) * B.CAMERA_NOISE + (B.GREY_BACKGROUND + 0.5)
-            return 0 if low < 0.0 else (255 if low >= 255.0 else int(low))
-        return min(self.pixel_bytes())
-
 
 _BG_HALF = B.GREY_BACKGROUND + 0.5
 _BACKGROUND_HALF = np.full(B.CAMERA_PIXELS, _BG_HALF)

@@ -8,7 +8,6 @@ by a fresh sensor reading, so ``state_vector()`` reflects it at once; the tick d
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.sim.khepera import body as B
@@ -237,9 +236,3 @@ class ScaffoldMixin:
     def _changed(self) -> None:
         self._rebuild_circles()
         self._sense()
-
-    def scaffold_summary(self) -> dict[str, Any]:
-        """Counts of what is where, handy for logs and tests."""
-        return {"floor": len(self._floor), "carried": self._carried is not None,
-                "contained": {n: len(v) for n, v in self._contents.items()},
-                "lamp_on": self._lamp_on}

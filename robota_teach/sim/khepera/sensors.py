@@ -34,13 +34,6 @@ _TAN_SPREAD, _SEC_SPREAD = math.tan(_SPREAD), 1.0 / math.cos(_SPREAD)
 _NOISE_ABS, _NOISE_REL, _IR_MAX = B.IR_NOISE_ABS, B.IR_NOISE_REL, B.IR_MAX
 
 
-def ir_response(distance: float) -> float:
-    """Noiseless reading of one ray at ``distance`` cm from the sensor (Enki's curve)."""
-    if distance >= B.IR_RANGE:
-        return 0.0
-    return _IR_NUM / (distance * distance - 2.0 * B.IR_X0 * distance + B.IR_C)
-
-
 def ir_proximity(x: float, y: float, ch: float, sh: float, width: float, height: float,
                  boxes: list[tuple[float, float, float, float]],
                  circles: list[tuple[float, float, float]],
