@@ -61,7 +61,7 @@ class ExperimentResult:
         return {"lesson": self.experiment.lesson, "title": self.experiment.title,
                 "session": self.session, "robot": self.robot, "reused": self.reused,
                 "effort": self.effort, "evaluation": self.evaluation,
-                "paper": self.experiment.paper}
+                "run": self.run.get("run"), "paper": self.experiment.paper}
 
 
 def session_name(experiment: Experiment) -> str:
@@ -91,8 +91,7 @@ def run_experiment(store: EventStore, experiment: Experiment,
     effort = teaching_effort(store, name, header.robot)
     if header.robot == "khepera":
         evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
-        steps = int(store.get_session(name).settings.get("evaluation", {}).get("steps") or 400)
-        run = module.run(store, name, None, None, experiment.seed, steps, None)
+        run = module.run(store, name, None, None, experiment.seed, None, None)
     else:
         evaluation = module.evaluate(store, name)
         run = module.run(store, name, experiment.trigger, None)

@@ -133,9 +133,19 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
     return teach_lesson(store, Path(lesson_path), session, seed, progress)
 
 
+RUN_STEPS = 400
+"""Step budget of a run when neither the caller nor the session's lesson gives one."""
+
+
 def run(store: EventStore, session: str, competence: str | None, world: str | None, seed: int,
-        steps: int, plot: Path | None) -> dict[str, Any]:
-    """Execute a learned competence in a fresh world; the run is recorded as its own stream."""
+        steps: int | None, plot: Path | None) -> dict[str, Any]:
+    """Execute a learned competence in a fresh world; the run is recorded as its own stream.
+
+    ``steps`` defaults to the lesson's evaluation budget (Tidy Up needs far more than 400).
+    """
+    if steps is None:
+        evaluation = store.get_session(session).settings.get("evaluation") or {}
+        steps = int(evaluation.get("steps") or RUN_STEPS)
     return run_session(store, session, competence, world, seed, steps, plot)
 
 

@@ -265,21 +265,10 @@ def evaluate(store: EventStore, session: str) -> dict[str, Any]:
 
 def drama_show(store: EventStore, session: str, limit: int = 20,
                plot: Path | None = None) -> dict[str, Any]:
-    net = _Session(store, session).world.net
-    conns = sorted(net.connections(), key=lambda c: (-c.cf, c.src, c.dst))
-    shown = [{"src": c.src, "dst": c.dst, "tp": c.tp, "cf": c.cf,
-              "delay_ticks": round(c.delay, 3), "fixed": c.fixed} for c in conns[:limit]]
-    result: dict[str, Any] = {
-        "session": session, "units": len(net.units), "connections": len(conns),
-        "erased": [list(p) for p in net.erased_pairs], "strongest": shown,
-    }
-    if plot is not None:
-        from robota_teach.sim.robota.plots import plot_heatmap
+    """The strongest connections of the session's network now (see ``drama_memory.show``)."""
+    from robota_teach.app.drama_memory import show as show_network
 
-        tp, cf, _fixed = net.matrices()
-        plot_heatmap(plot, list(net.units), cf, f"DRAMA confidence factors of {session}")
-        result["plot"] = str(plot)
-    return result
+    return show_network(store, session, None, limit, plot)
 
 
 def drama_erase(store: EventStore, session: str, modality_a: str, modality_b: str

@@ -17,6 +17,7 @@ from typer.core import TyperGroup
 
 from robota_teach import __version__
 from robota_teach.core.errors import RobotaTeachError
+from robota_teach.storage.database import first_line
 
 console = Console()
 err_console = Console(stderr=True)
@@ -71,7 +72,7 @@ class CommandGroup(TyperGroup):
         except RobotaTeachError as exc:
             fail(str(exc))
         except OperationalError as exc:
-            fail(f"database error: {_first_line(exc)}")
+            fail(f"database error: {first_line(exc)}")
         except OSError as exc:
             name = f": {exc.filename}" if getattr(exc, "filename", None) else ""
             fail(f"{exc.strerror or exc}{name}")
@@ -94,10 +95,8 @@ def new_typer(help_text: str) -> typer.Typer:
     )
 
 
+JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text or tables.")]
+
+
 def print_json(value: Any) -> None:
     sys.stdout.write(json.dumps(value, sort_keys=True, indent=2) + "\n")
-
-
-def _first_line(exc: BaseException) -> str:
-    text = str(getattr(exc, "orig", None) or exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__

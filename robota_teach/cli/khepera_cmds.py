@@ -12,10 +12,9 @@ from typing import Annotated, Any
 import typer
 
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import console, print_json
+from robota_teach.cli.framework import JsonFlag, console, print_json
 from robota_teach.core.errors import ValidationError
 
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
 SessionArg = Annotated[str, typer.Argument(help="A khepera teaching session.")]
 
 

@@ -9,10 +9,9 @@ import typer
 from robota_teach.app import integrity, maintenance
 from robota_teach.app import replay as replay_service
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import console, fail, print_json
-from robota_teach.cli.teach_cmds import progress_bar, render_mapping
+from robota_teach.cli.framework import JsonFlag, console, fail, print_json
+from robota_teach.cli.teach_cmds import progress_bar, render_result
 
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 Session = Annotated[str, typer.Argument(help="A teaching session.")]
 
 
@@ -46,7 +45,7 @@ def retract(
     """Forget a bad demonstration: its events stay in the log but leave the memory."""
     store = get_store(ctx, create=False)
     result = maintenance.retract(store, session, from_position, to_position, reason)
-    print_json(result) if as_json else render_mapping(result)
+    render_result(result, as_json)
 
 
 def restore(
@@ -57,8 +56,7 @@ def restore(
 ) -> None:
     """Undo a retraction."""
     store = get_store(ctx, create=False)
-    result = maintenance.restore(store, session, retraction)
-    print_json(result) if as_json else render_mapping(result)
+    render_result(maintenance.restore(store, session, retraction), as_json)
 
 
 def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
@@ -92,10 +90,6 @@ def replay(
     store = get_store(ctx, create=False)
     with progress_bar(f"replaying {session}") as progress:
         report = replay_service.replay(store, session, verify, progress)
-    data = report.to_dict()
-    if as_json:
-        print_json(data)
-    else:
-        render_mapping(data)
+    render_result(report.to_dict(), as_json)
     if verify and not report.ok:
         fail(report.divergence or "replay diverged")

@@ -10,13 +10,12 @@ from rich.table import Table
 
 from robota_teach.app import memory as memory_service
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
 from robota_teach.core.errors import ValidationError
 
 memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
 
 SHOW_ROWS = 20
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of tables.")]
 At = Annotated[int | None, typer.Option("--at", min=0, help="As it was at this position.")]
 KOption = Annotated[int | None, typer.Option("--k", min=1, help="Override the k rule.")]
 

@@ -15,10 +15,9 @@ from rich.table import Table
 
 from robota_teach.app import drama_memory
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
 from robota_teach.core.errors import ValidationError
 
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text.")]
 SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
 
 drama_app = new_typer("Inspect and edit a Robota session's DRAMA network.")

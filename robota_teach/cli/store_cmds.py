@@ -10,7 +10,7 @@ import typer
 from rich.table import Table
 
 from robota_teach.cli.context import db_target, get_store
-from robota_teach.cli.framework import console, new_typer, print_json
+from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
 from robota_teach.storage.database import describe
@@ -20,7 +20,6 @@ from robota_teach.storage.transfer import export_lines, import_lines
 sessions_app = new_typer("List and inspect teaching sessions and recorded runs.")
 events_app = new_typer("Read the event log.")
 
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 
 
 def register(app: typer.Typer) -> None:

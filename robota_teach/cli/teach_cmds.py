@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from types import ModuleType
 from typing import Annotated, Any
 
 import typer
@@ -13,15 +14,14 @@ from rich.table import Table
 
 from robota_teach.app.lessons import builtin_lessons, find_lesson, robot_module
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import console, err_console, new_typer, print_json
+from robota_teach.cli.framework import JsonFlag, console, err_console, new_typer, print_json
 from robota_teach.core.errors import ValidationError
+from robota_teach.storage.store import EventStore
 
 session_app = new_typer("Create teaching sessions (and list or show them, like `sessions`).")
 lesson_app = new_typer("List and run built-in or user-written lessons.")
 
-JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")]
 ProgressFn = Callable[[str, int, int], None]
-DEFAULT_STEPS = 400
 
 
 def register(app: typer.Typer) -> None:
@@ -110,21 +110,18 @@ def run(
     as_json: JsonFlag = False,
 ) -> None:
     """Execute what a session learned, recording the run as its own stream of events."""
-    store = get_store(ctx, create=False)
-    info = store.get_session(session)
-    module = robot_module(info.robot)
-    if info.robot == "khepera":
+    store, robot, module = _session_robot(ctx, session)
+    if robot == "khepera":
         if trigger is not None:
             raise ValidationError("--trigger applies to a robota session only")
-        budget = steps or int(info.settings.get("evaluation", {}).get("steps") or DEFAULT_STEPS)
-        result = module.run(store, session, competence, world, seed, budget, plot)
+        result = module.run(store, session, competence, world, seed, steps, plot)
     else:
         if trigger is None:
             raise ValidationError("a robota run needs --trigger key:K, touch:SWITCH or show:MOVE")
         if competence is not None or world is not None:
             raise ValidationError("COMPETENCE and --world apply to a khepera session only")
         result = module.run(store, session, trigger, plot)
-    print_json(result) if as_json else render_mapping(result)
+    render_result(result, as_json)
 
 
 def evaluate(
@@ -138,14 +135,26 @@ def evaluate(
     as_json: JsonFlag = False,
 ) -> None:
     """Measure what a session learned: success rate over trials."""
-    store = get_store(ctx, create=False)
-    info = store.get_session(session)
-    module = robot_module(info.robot)
-    if info.robot == "khepera":
+    store, robot, module = _session_robot(ctx, session)
+    if robot == "khepera":
         result = module.evaluate(store, session, competence, trials, seed)
     else:
         result = module.evaluate(store, session)
-    print_json(result) if as_json else render_mapping(result)
+    render_result(result, as_json)
+
+
+def _session_robot(ctx: typer.Context, session: str) -> tuple[EventStore, str, ModuleType]:
+    """The store, the session's robot kind and the application module that drives it."""
+    store = get_store(ctx, create=False)
+    robot = store.get_session(session).robot
+    return store, robot, robot_module(robot)
+
+
+def render_result(result: dict[str, Any], as_json: bool) -> None:
+    if as_json:
+        print_json(result)
+    else:
+        render_mapping(result)
 
 
 @contextmanager

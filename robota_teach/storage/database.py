@@ -57,7 +57,7 @@ def open_engine(target: str, create: bool = True) -> Engine:
         _prepare(engine, where)
     except DBAPIError as exc:
         engine.dispose()
-        raise DatabaseError(f"cannot open {where}: {_first_line(exc)}") from None
+        raise DatabaseError(f"cannot open {where}: {first_line(exc)}") from None
     except RobotaTeachError:
         engine.dispose()
         raise
@@ -137,6 +137,7 @@ def write_transaction(engine: Engine) -> Iterator[Connection]:
         yield conn
 
 
-def _first_line(exc: BaseException) -> str:
-    message = str(getattr(exc, "orig", None) or exc)
-    return message.strip().splitlines()[0] if message.strip() else type(exc).__name__
+def first_line(exc: BaseException) -> str:
+    """The first line of a (database driver's) error message, for a one-line report."""
+    text = str(getattr(exc, "orig", None) or exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__

@@ -95,7 +95,7 @@ class EventStore:
     ) -> list[StoredEvent]:
         """Append ``events`` to ``stream`` atomically; ``None`` skips the version check."""
         decoded = _events_of(events)
-        raws = self._encode(events)
+        raws = self.encode(events)
         with self.transaction() as conn:
             return self.append_in(conn, stream, raws, expected_version, decoded)
 
@@ -138,9 +138,7 @@ class EventStore:
         return stored
 
     def encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
-        return self._encode(events)
-
-    def _encode(self, events: Iterable[EventLike]) -> list[RawEvent]:
+        """Events as the rows ``append_in`` stores, stamped with the clock's time now."""
         now = self.clock()
         raws = []
         for item in events:
@@ -165,7 +163,7 @@ class EventStore:
             raise ValidationError(f"unknown robot {robot!r}; choose one of {kinds}")
         settings = dict(settings or {})
         started = SessionStarted(name, robot, seed, kind, parent, settings)
-        raws = self._encode([started, *first_events])
+        raws = self.encode([started, *first_events])
         info = SessionInfo(name, robot, seed, kind, parent, raws[0].recorded_at, settings)
         with self.transaction() as conn:
             self.insert_session(conn, info)
