@@ -29,8 +29,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from robota_teach.core.c45 import format_c45, parse_c45  # noqa: E402
-from robota_teach.core.memory import MemoryTable  # noqa: E402
+from robota_teach.core.knn import MemoryTable  # noqa: E402
+from robota_teach.core.knn.c45 import format_c45, parse_c45  # noqa: E402
 
 ACTIONS = ["forward", "backward", "turn_right", "turn_left", "raise_arm", "lower_arm"]
 N_QUERIES = 1000

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robota_teach.core.c45 import format_c45, format_names, parse_c45, parse_names
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.knn.c45 import format_c45, format_names, parse_c45, parse_names
 
 
 def test_parse_any_number_of_numeric_columns_named_f1_to_fn() -> None:

@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from robota_teach.core import memory_search
 from robota_teach.core.errors import ValidationError
-from robota_teach.core.memory import MAX_K, MemoryTable, k_for_size
+from robota_teach.core.knn import MAX_K, MemoryTable, k_for_size
+from robota_teach.core.knn import _search as memory_search
 
 
 def table_of(rows: list[list[float]], labels: list[str], k: int | None = None) -> MemoryTable:

@@ -80,7 +80,7 @@ def test_state_at_any_position_is_checkpoint_plus_tail(store, live, monkeypatch)
     for n in range(40):
         append(store, n)
     positions = [e.position for e in store.read_stream("s")]
-    assert store.nearest_checkpoint("memory:s", positions[-1]) is not None
+    assert store.nearest_checkpoint("memory:s", at=positions[-1]) is not None
     for k, position in enumerate(positions):
         assert live.state_at("s", position)[0] == list(range(max(0, k)))
     # a fresh process (no live cache) sees the same

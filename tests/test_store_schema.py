@@ -64,9 +64,9 @@ def test_checkpoints_are_found_by_position(store: EventStore) -> None:
     with write_transaction(store.engine) as conn:
         store.save_checkpoint(conn, "p", 10, "ten")
         store.save_checkpoint(conn, "p", 20, "twenty")
-    assert store.nearest_checkpoint("p", 15) == (10, "ten")
-    assert store.nearest_checkpoint("p", 25) == (20, "twenty")
-    assert store.nearest_checkpoint("p", 5) is None
+    assert store.nearest_checkpoint("p", at=15) == (10, "ten")
+    assert store.nearest_checkpoint("p", at=25) == (20, "twenty")
+    assert store.nearest_checkpoint("p", at=5) is None
 
 
 def test_session_metadata(store: EventStore) -> None:

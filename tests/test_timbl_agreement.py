@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robota_teach.core import memory_search
-from robota_teach.core.c45 import format_c45
-from robota_teach.core.memory import MemoryTable
+from robota_teach.core.knn import MemoryTable
+from robota_teach.core.knn import _search as memory_search
+from robota_teach.core.knn.c45 import format_c45
 
 TIMBL = shutil.which("timbl")
 pytestmark = [

@@ -8,8 +8,8 @@ from typing import Any
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.khepera.hierarchy import Hierarchy
-from robota_teach.core.memory import MemoryTable
-from robota_teach.core.memory_events import MemoryTableImported
+from robota_teach.core.knn import MemoryTable
+from robota_teach.core.knn.events import MemoryTableImported
 
 
 @dataclass

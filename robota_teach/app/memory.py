@@ -8,10 +8,9 @@ from typing import Any
 import numpy as np
 
 from robota_teach.app.database import projections_of
-from robota_teach.core import c45
 from robota_teach.core.errors import NotFoundError, ValidationError
-from robota_teach.core.memory import MemoryTable
-from robota_teach.core.memory_events import MemoryTableImported
+from robota_teach.core.knn import MemoryTable, c45
+from robota_teach.core.knn.events import MemoryTableImported
 from robota_teach.storage.store import EventStore
 
 WEIGHT_TOLERANCE = 1e-12

@@ -127,7 +127,7 @@ class MemoryProjections:
 
     def _load(self, adapter: FoldAdapter, stream: str, upto: int) -> LiveMemory:
         """The memory after every event of ``stream`` up to position ``upto``."""
-        checkpoint = self.store.nearest_checkpoint(projection_name(stream), upto)
+        checkpoint = self.store.nearest_checkpoint(projection_name(stream), at=upto)
         if checkpoint is None:
             events = list(self.store.read_all(stream=stream, until=upto))
             return LiveMemory(fold(adapter, events), _last(events), len(events), len(events))

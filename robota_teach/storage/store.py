@@ -11,7 +11,7 @@ import datetime as dt
 import json
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from sqlalchemy import Connection, Engine, func, select
 from sqlalchemy.exc import IntegrityError
@@ -67,7 +67,16 @@ class RawEvent:
 
 
 class EventStore:
-    def __init__(self, engine: Engine, clock: Clock = utc_now, where: str = "database") -> None:
+    """An append-only event log on one SQLAlchemy engine (SQLite file or PostgreSQL).
+
+    Writers call :meth:`append` (or :meth:`append_in` inside :meth:`transaction`); readers
+    call :meth:`read_all` and :meth:`read_stream`. ``listeners`` run inside every append's
+    transaction, which is how projections commit their state atomically with the events.
+    """
+
+    def __init__(
+        self, engine: Engine, *, clock: Clock = utc_now, where: str = "database"
+    ) -> None:
         self.engine = engine
         self.clock = clock
         self.where = where
@@ -76,7 +85,8 @@ class EventStore:
         self.listeners: list[AppendListener] = []
 
     @classmethod
-    def open(cls, target: str, create: bool = True, clock: Clock = utc_now) -> EventStore:
+    def open(cls, target: str, *, create: bool = True, clock: Clock = utc_now) -> EventStore:
+        """Open the store at ``target`` (a path or an SQLAlchemy URL), migrating its schema."""
         return cls(open_engine(target, create=create), clock=clock, where=describe(target))
 
     def close(self) -> None:
@@ -213,7 +223,7 @@ class EventStore:
         )
         conn.execute(table.insert(), {"projection": name, "position": position, "state": state})
 
-    def nearest_checkpoint(self, name: str, at: int) -> tuple[int, str] | None:
+    def nearest_checkpoint(self, name: str, *, at: int) -> tuple[int, str] | None:
         """The latest checkpoint of ``name`` at or before position ``at``."""
         table = schema.checkpoints
         query = (
@@ -229,6 +239,7 @@ class EventStore:
     # ---- reading ---------------------------------------------------------------------------
 
     def get_session(self, name: str) -> SessionInfo:
+        """The metadata row of session ``name``; :class:`NotFoundError` if there is none."""
         with self.engine.connect() as conn:
             row = conn.execute(
                 select(schema.sessions).where(schema.sessions.c.name == name)
@@ -238,6 +249,7 @@ class EventStore:
         return _session(row)
 
     def list_sessions(self, kind: str | None = None) -> list[SessionInfo]:
+        """Every session, oldest first; only those of ``kind`` (teaching, run) when given."""
         cols = schema.sessions.c
         query = select(schema.sessions).order_by(cols.created_at, cols.name)
         if kind is not None:
@@ -246,32 +258,49 @@ class EventStore:
             return [_session(row) for row in conn.execute(query)]
 
     def stream_version(self, stream: str) -> int:
+        """The version of the stream's last event; 0 for a stream with no events."""
         with self.engine.connect() as conn:
             return _stream_version(conn, stream)
 
     def head_position(self) -> int:
+        """The position of the log's last event; 0 for an empty log."""
         with self.engine.connect() as conn:
             return _head_position(conn)
 
     def event_counts(self) -> dict[str, int]:
+        """The number of events in each stream that has any."""
         query = select(schema.events.c.stream, func.count()).group_by(schema.events.c.stream)
         with self.engine.connect() as conn:
             return {stream: int(n) for stream, n in conn.execute(query)}
 
-    def read_stream(self, stream: str, after_version: int = 0) -> list[StoredEvent]:
-        return list(self.read_all(stream=stream, after_version=after_version))
+    def read_stream(
+        self, stream: str, *, after_version: int = 0, until_version: int | None = None
+    ) -> list[StoredEvent]:
+        """The stream's events with ``after_version < version <= until_version``, in order."""
+        return list(
+            self.read_all(stream=stream, after_version=after_version, until_version=until_version)
+        )
 
     def read_all(
         self,
-        after: int = 0,
-        limit: int | None = None,
+        *,
         stream: str | None = None,
         event_type: str | None = None,
-        after_version: int = 0,
+        after: int = 0,
         until: int | None = None,
+        after_version: int = 0,
+        until_version: int | None = None,
+        limit: int | None = None,
     ) -> Iterator[StoredEvent]:
-        """Events in position order, decoded and upcast, optionally filtered."""
-        query = _event_query(after, limit, stream, event_type, after_version, until)
+        """Events decoded and upcast, in position order, streamed in batches.
+
+        Bounds are half-open the same way for positions and versions: ``after < position <=
+        until`` and ``after_version < version <= until_version`` (versions count only with a
+        ``stream``). ``None`` leaves a bound open; ``limit`` caps the number of events.
+        """
+        query = _event_query(
+            EventFilter(stream, event_type, after, until, after_version, until_version), limit
+        )
         with self.engine.connect() as conn:
             result = conn.execute(query)
             while rows := result.fetchmany(2000):
@@ -291,6 +320,7 @@ class EventStore:
                 yield from (tuple(row) for row in rows)
 
     def read_raw(self, stream: str) -> list[RawEvent]:
+        """The stream's rows as stored (payload text undecoded), in version order."""
         cols = schema.events.c
         query = (
             select(cols.version, cols.event_type, cols.schema_version, cols.payload, cols.tick,
@@ -344,27 +374,33 @@ def _insert_sql(conn: Connection) -> str:
     return f"INSERT INTO {schema.events.name} ({columns}) VALUES ({', '.join([mark] * 8)})"
 
 
-def _event_query(
-    after: int,
-    limit: int | None,
-    stream: str | None,
-    event_type: str | None,
-    after_version: int,
-    until: int | None,
-) -> Any:
+class EventFilter(NamedTuple):
+    """Which events a read returns; see :meth:`EventStore.read_all` for the bounds."""
+
+    stream: str | None
+    event_type: str | None
+    after: int
+    until: int | None
+    after_version: int
+    until_version: int | None
+
+
+def _event_query(where: EventFilter, limit: int | None) -> Any:
     cols = schema.events.c
     query = select(
         cols.position, cols.stream, cols.version, cols.event_type, cols.schema_version,
         cols.payload, cols.tick, cols.recorded_at,
-    ).where(cols.position > after)
-    if stream is not None:
-        query = query.where(cols.stream == stream)
-        if after_version:
-            query = query.where(cols.version > after_version)
-    if event_type is not None:
-        query = query.where(cols.event_type == event_type)
-    if until is not None:
-        query = query.where(cols.position <= until)
+    ).where(cols.position > where.after)
+    if where.until is not None:
+        query = query.where(cols.position <= where.until)
+    if where.stream is not None:
+        query = query.where(cols.stream == where.stream)
+        if where.after_version:
+            query = query.where(cols.version > where.after_version)
+        if where.until_version is not None:
+            query = query.where(cols.version <= where.until_version)
+    if where.event_type is not None:
+        query = query.where(cols.event_type == where.event_type)
     query = query.order_by(cols.position)
     if limit is not None:
         query = query.limit(limit)

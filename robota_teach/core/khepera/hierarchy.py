@@ -34,7 +34,7 @@ from robota_teach.core.khepera.events import (
     PrimitiveMoulded,
     ScaffoldChanged,
 )
-from robota_teach.core.memory import MemoryTable
+from robota_teach.core.knn import MemoryTable
 
 
 class Hierarchy:

@@ -11,7 +11,7 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from robota_teach.core.drama_params import DramaParams
+from robota_teach.core.drama import DramaParams
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.robota.units import (
     DEFAULT_KEYS,

@@ -10,8 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from robota_teach.core.drama import Drama
-from robota_teach.core.drama_params import DramaParams
+from robota_teach.core.drama import Drama, DramaParams
 from robota_teach.core.robota.units import IMITATION, unit_names
 
 FIXED_DELAY_TICKS = 1  # a receptor lit at tick t drives its motor at tick t + 1

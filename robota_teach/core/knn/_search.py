@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from robota_teach.core.memory_stats import EPSILON
+from robota_teach.core.knn._stats import EPSILON
 
 if TYPE_CHECKING:
     from sklearn.neighbors import NearestNeighbors

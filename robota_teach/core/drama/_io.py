@@ -19,11 +19,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from robota_teach.core.drama_params import Connection, DramaParams
+from robota_teach.core.drama._params import Connection, DramaParams
 from robota_teach.core.errors import ValidationError
 
 if TYPE_CHECKING:
-    from robota_teach.core.drama import Drama
+    from robota_teach.core.drama._network import Drama
 
 FORMAT = "drama-knowledge"
 STATE_FORMAT = "drama-state"

@@ -43,7 +43,7 @@ class DramaParams:
     decay: lambda, the self-connection tp_ii; activation decays as ``y = lambda**age``.
     floor: a unit is active while ``lambda**age > floor``; this fixes the memory span.
     learn_tolerance: ticks; a sample whose delay differs from tp by more than this is not
-       averaged into tp (eq. 1) but into a challenger delay (see drama_learning.py).
+       averaged into tp (eq. 1) but into a challenger delay (see _learning.py).
     robust_tp: False gives the plain paper rule (eq. 1 averages every sample).
     fixed_cf: default confidence stored on fixed (predefined) connections; informative only.
     """

@@ -38,10 +38,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from robota_teach.core import drama_io
-from robota_teach.core.drama_learning import Slots, associate
-from robota_teach.core.drama_params import Connection, DramaParams, check_units, modality
-from robota_teach.core.drama_schedule import Schedule, cue_schedule
+from robota_teach.core.drama import _io as drama_io
+from robota_teach.core.drama._learning import Slots, associate
+from robota_teach.core.drama._params import Connection, DramaParams, check_units, modality
+from robota_teach.core.drama._schedule import Schedule, cue_schedule
 from robota_teach.core.errors import NotFoundError, ValidationError
 
 FloatArray = npt.NDArray[np.float64]

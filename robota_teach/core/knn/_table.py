@@ -1,8 +1,8 @@
 """kNN memory tables with the semantics of TiMBL's IB1 (``timbl -a0 -mN -w ig -k K``).
 
 A :class:`MemoryTable` holds numeric feature rows with a class label each, in insertion order.
-Weights are TiMBL's information gain with B = 20 bins (see :mod:`memory_stats`); queries follow
-TiMBL's distance levels and tie rules (see :mod:`memory_search` and ``docs/knn.md``). The table
+Weights are TiMBL's information gain with B = 20 bins (see :mod:`._stats`); queries follow
+TiMBL's distance levels and tie rules (see :mod:`._search` and ``docs/knn.md``). The table
 is pure: no I/O, and equal contents give equal state.
 """
 
@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 
 from robota_teach.core.errors import ValidationError
-from robota_teach.core.memory_search import Level, Snapshot, count_votes, vote
-from robota_teach.core.memory_stats import (
+from robota_teach.core.knn._search import Level, Snapshot, count_votes, vote
+from robota_teach.core.knn._stats import (
     DEFAULT_BINS,
     FeatureCounts,
     entropy_of,

@@ -1,0 +1,12 @@
+"""DRAMA, the dynamical recurrent associative memory of the Robota doll (Billard 1999).
+
+The public face is :class:`Drama` (the network) and :class:`DramaParams` (its parameters);
+``Connection`` is one learned or fixed connection as :meth:`Drama.connections` lists it.
+The modules with a leading underscore are internal: learning (eq. 1-2), the cue schedule
+(eq. 3-4), parameters and serialisation.
+"""
+
+from robota_teach.core.drama._network import Drama
+from robota_teach.core.drama._params import Connection, DramaParams, check_units, modality
+
+__all__ = ["Connection", "Drama", "DramaParams", "check_units", "modality"]
