@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import importlib
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from robota_teach.app.robots import robot_support
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.session import ROBOT_KINDS
 
@@ -29,9 +29,7 @@ class LessonHeader:
 
 def robot_module(robot: str) -> ModuleType:
     """The application module (``robota_teach.app.<robot>``) that teaches ``robot``."""
-    if robot not in ROBOT_KINDS:
-        raise ValidationError(f"unknown robot {robot!r}; choose one of {', '.join(ROBOT_KINDS)}")
-    return importlib.import_module(f"robota_teach.app.{robot}")
+    return robot_support(robot).app()
 
 
 def builtin_lessons() -> list[LessonHeader]:

@@ -11,7 +11,6 @@ positions, which time travel visits most, stay densely covered.
 
 from __future__ import annotations
 
-import importlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -32,14 +31,10 @@ Progress = Callable[[int, int], None]
 
 def adapter_for(robot: str) -> FoldAdapter | None:
     """The memory fold of ``robot``'s sessions, if that robot has one."""
-    try:
-        module = importlib.import_module(f"robota_teach.app.{robot}_memory")
-    except ModuleNotFoundError as exc:
-        if exc.name == f"robota_teach.app.{robot}_memory":
-            return None
-        raise
-    adapter: FoldAdapter = module.ADAPTER
-    return adapter
+    from robota_teach.app.robots import ROBOTS
+
+    support = ROBOTS.get(robot) if isinstance(robot, str) else None
+    return None if support is None else support.memory_adapter()
 
 
 def projection_name(session: str) -> str:

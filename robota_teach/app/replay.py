@@ -1,6 +1,6 @@
 """Deterministic replay: re-execute a session's teaching commands and compare.
 
-Each robot has a module ``robota_teach.app.<robot>_replay`` with
+Each robot has a replay module (named in ``app.robots``) with
 ``regenerate(events, progress) -> list[NewEvent]``:
 it reads the teaching *commands* out of the stored events (which primitive was moulded, which
 key pressed, which scaffold changed), re-executes them in a fresh simulator seeded from the
@@ -11,13 +11,13 @@ aside; and checks that a rebuild of the memory equals the stored projection.
 
 from __future__ import annotations
 
-import importlib
 import json
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from robota_teach.app.database import projections_of
+from robota_teach.app.robots import robot_support
 from robota_teach.core.errors import NotFoundError
 from robota_teach.core.events import NewEvent, StoredEvent, encode
 from robota_teach.storage.store import EventStore
@@ -47,7 +47,7 @@ def replay(store: EventStore, session: str, verify: bool = True,
     info = store.get_session(session)
     if info.kind != "teaching":
         raise NotFoundError(f"session {session!r} is a {info.kind}; replay a teaching session")
-    module = importlib.import_module(f"robota_teach.app.{info.robot}_replay")
+    module = robot_support(info.robot).replay()
     stored = store.read_stream(session)
     regenerated = module.regenerate(stored, progress)
     report = ReplayReport(session, len(stored), len(regenerated))
