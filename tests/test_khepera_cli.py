@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+from robota_teach.core.trajectory import Trajectory
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli
 
@@ -68,8 +69,8 @@ def test_run_records_its_own_stream_and_plots(taught: Path, tmp_path: Path) -> N
         info = store.get_session(out["run"])
         stream = store.read_stream(out["run"])
     assert (info.kind, info.parent) == ("run", "k1")
-    steps = [e.event for e in stream if e.event_type == "RunStepped"]
-    assert len(steps) == 60 and all(s.chain[0] == "Wander" for s in steps)
+    trajectory = Trajectory.from_events(stream)
+    assert len(trajectory) == 60 and all(c[0] == "Wander" for c in trajectory.chains)
     assert stream[-1].event_type == "RunFinished"
     again = json.loads(ok(taught, "run", "k1", "--steps", "60", "--seed", "2", "--json"))
     assert again["run"] != out["run"] and again["end"] == out["end"]  # deterministic

@@ -10,6 +10,7 @@ import pytest
 
 from robota_teach.app import khepera, memory
 from robota_teach.app.database import open_store, projections_of
+from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import STATE_FEATURES
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli
@@ -145,7 +146,7 @@ def test_replay_verifies_and_names_a_tampered_position(live_store, db_path) -> N
     conn.close()
     bad = cli(db_path, "replay", "s", "--verify")
     assert bad.exit_code == 1
-    assert f"position {target.position}" in bad.stderr and "'state'" in bad.stderr
+    assert f"position {target.position}" in bad.stderr and "field 'state[0]': stored 1.0" in bad.stderr
 
 
 def test_check_finds_a_projection_that_drifted(live_store, db_path) -> None:
@@ -185,8 +186,7 @@ def test_run_uses_the_memory_without_a_retracted_episode(live_store, db_path) ->
         result = cli(db_path, "run", "r", "--steps", "5", "--json")
         assert result.exit_code == 0, result.stderr
         run = json.loads(result.stdout)["run"]
-        steps = [e for e in live_store.read_stream(run) if e.event_type == "RunStepped"]
-        return [e.event.chain[-1] for e in steps]
+        return Trajectory.from_events(live_store.read_stream(run)).primitives
 
     before = first_actions()
     assert cli(db_path, "retract", "r", "--from", str(start), "--to", str(end)).exit_code == 0

@@ -149,7 +149,16 @@ def run(store: EventStore, session: str, competence: str | None, world: str | No
     return run_session(store, session, competence, world, seed, steps, plot)
 
 
-def evaluate(store: EventStore, session: str, competence: str | None, trials: int, seed: int
-             ) -> dict[str, Any]:
-    """Success rate of a competence over ``trials`` randomised worlds (see docs)."""
-    return evaluate_session(store, session, competence, trials, seed)
+def evaluate(store: EventStore, session: str, competence: str | None, trials: int, seed: int,
+             keep: bool = False) -> dict[str, Any]:
+    """Success rate of a competence over ``trials`` randomised worlds (see docs).
+
+    ``keep`` stores every trial as a run session with its trajectory (listed under ``kept``).
+    """
+    if not keep:
+        return evaluate_session(store, session, competence, trials, seed)
+    from robota_teach.app.khepera_runs import TrialKeeper
+
+    keeper = TrialKeeper(store, session)
+    result = evaluate_session(store, session, competence, trials, seed, recorder=keeper)
+    return {**result, "kept": keeper.commit()}

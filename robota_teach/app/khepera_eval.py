@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -23,10 +23,11 @@ from robota_teach.app.database import projections_of
 from robota_teach.app.khepera_world import World
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import NewEvent
-from robota_teach.core.khepera.events import RunFinished, RunStepped
+from robota_teach.core.khepera.events import RunFinished
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.lesson_format import CRITERIA
 from robota_teach.core.khepera.selection import Executor, Trace
+from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import Pose, WorldSpec, load_world, plot_run, random_world
 from robota_teach.storage.store import EventStore, SessionInfo
 
@@ -46,10 +47,12 @@ class PathWorld(World):
     def __init__(self, spec: WorldSpec, seed: int) -> None:
         super().__init__(spec, seed)
         self.path: list[Pose] = [self.sim.pose]
+        self.ticks: list[int] = [int(self.sim.tick)]
 
     def step(self, primitive: str, continuous: bool = False) -> tuple[Any, dict[str, Any]]:
         out = super().step(primitive, continuous)
         self.path.append(self.sim.pose)
+        self.ticks.append(int(self.sim.tick))
         return out
 
 
@@ -152,8 +155,10 @@ def run_trial(h: Hierarchy, spec: WorldSpec, seed: int, competence: str, steps: 
 
 def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: WorldSpec,
                        trials: int, seed: int, steps: int | None = None,
-                       options: dict[str, Any] | None = None) -> dict[str, Any]:
-    """Run ``competence`` in ``trials`` randomised variants of ``template``."""
+                       options: dict[str, Any] | None = None,
+                       recorder: TrialRecorder | None = None) -> dict[str, Any]:
+    """Run ``competence`` in ``trials`` randomised variants of ``template``; ``recorder``
+    (``evaluate --keep``) is handed every finished trial."""
     if trials < 1:
         raise ValidationError("--trials must be 1 or more")
     budget = steps or DEFAULT_STEPS[criterion]
@@ -165,8 +170,11 @@ def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: 
     for i in range(trials):
         rng = np.random.default_rng([seed, i])
         spec = random_world(template, rng, **opts)
-        ok, trace, world, _ = run_trial(h, spec, int(rng.integers(2**31)), competence, budget,
-                                        criterion)
+        trial_seed = int(rng.integers(2**31))
+        ok, trace, world, extra = run_trial(h, spec, trial_seed, competence, budget, criterion)
+        if recorder is not None:
+            recorder(TrialRecord(i, spec, trial_seed, competence, budget, criterion, ok, trace,
+                                 world, extra))
         bumps = world.sim.collisions()
         successes += ok
         collisions += bumps
@@ -191,14 +199,15 @@ def evaluate_hierarchy(h: Hierarchy, competence: str, criterion: str, template: 
 
 
 def evaluate_session(store: EventStore, session: str, competence: str | None, trials: int,
-                     seed: int) -> dict[str, Any]:
+                     seed: int, recorder: TrialRecorder | None = None) -> dict[str, Any]:
     info, h = teaching_hierarchy(store, session)
     label = pick_competence(h, competence)
     ev = info.settings.get("evaluation") or {}
     template = load_world(ev["template"]) if ev.get("template") else \
         WorldSpec.from_dict(info.settings["world"])
     criterion = criterion_of(info, template)
-    result = evaluate_hierarchy(h, label, criterion, template, trials, seed, ev.get("steps"))
+    result = evaluate_hierarchy(h, label, criterion, template, trials, seed, ev.get("steps"),
+                                recorder=recorder)
     return {"session": session, **result}
 
 
@@ -209,26 +218,63 @@ def run_session(store: EventStore, session: str, competence: str | None, world: 
     spec = load_world(world) if world else WorldSpec.from_dict(info.settings["world"])
     criterion = criterion_of(info, spec)
     ok, trace, pw, extra = run_trial(h, spec, seed, label, steps, criterion)
-    summary = {"criterion": criterion, "success": ok, "collisions": pw.sim.collisions(),
-               "blocked_steps": trace.collisions,
-               "capped_tasks": trace.capped_tasks, **extra,
-               "start": _pose(pw.path[0]), "end": _pose(pw.path[-1]),
-               "contents": {c.name: [o.id for o in pw.sim.objects_in(c.name)]
-                            for c in pw.sim.spec.containers}}
-    events = [NewEvent(RunStepped(i, s.state, s.chain, s.collided), i)
-              for i, s in enumerate(trace.steps)]
-    events.append(NewEvent(RunFinished(len(trace.steps), trace.reason, summary),
-                           len(trace.steps)))
+    record = TrialRecord(None, spec, seed, label, steps, criterion, ok, trace, pw, extra)
     name = run_name(store, session)
     store.create_session(name, "khepera", seed, kind="run", parent=session,
-                         settings={"world": spec.to_dict(), "competence": label,
-                                   "steps": steps, "teaching_version":
-                                   store.stream_version(session)},
-                         first_events=events)
+                         settings=record.settings(store.stream_version(session)),
+                         first_events=record.events())
     if plot is not None:
         plot_run(pw.sim.spec, pw.path, str(plot), title=f"{session}: {label} (seed {seed})")
     return {"run": name, "session": session, "competence": label, "steps": len(trace.steps),
-            "reason": trace.reason, **summary, "plot": str(plot) if plot else None}
+            "reason": trace.reason, **record.summary(), "plot": str(plot) if plot else None}
+
+
+@dataclass(frozen=True)
+class TrialRecord:
+    """One finished run or evaluation trial, with what a recorded run session stores of it.
+
+    ``trial`` is the trial's index in its evaluation, None for a run of its own.
+    """
+
+    trial: int | None
+    spec: WorldSpec
+    seed: int
+    competence: str
+    steps: int
+    criterion: str
+    ok: bool
+    trace: Trace
+    world: PathWorld
+    extra: dict[str, float]
+
+    def summary(self) -> dict[str, Any]:
+        pw = self.world
+        return {"criterion": self.criterion, "success": self.ok,
+                "collisions": pw.sim.collisions(), "blocked_steps": self.trace.collisions,
+                "capped_tasks": self.trace.capped_tasks, **self.extra,
+                "start": _pose(pw.path[0]), "end": _pose(pw.path[-1]),
+                "contents": {c.name: [o.id for o in pw.sim.objects_in(c.name)]
+                             for c in pw.sim.spec.containers}}
+
+    def settings(self, teaching_version: int) -> dict[str, Any]:
+        """The run session's settings: everything a replay needs to execute it again."""
+        settings = {"world": self.spec.to_dict(), "competence": self.competence,
+                    "steps": self.steps, "criterion": self.criterion,
+                    "teaching_version": teaching_version}
+        if self.trial is not None:
+            settings["trial"] = self.trial
+        return settings
+
+    def events(self) -> list[NewEvent]:
+        """The run's trajectory (chunked) and its RunFinished summary."""
+        pw = self.world
+        trajectory = Trajectory.of_trace(self.trace.steps, pw.path, pw.ticks,
+                                         pw.sim.spec.to_dict())
+        finished = RunFinished(len(self.trace.steps), self.trace.reason, self.summary())
+        return [*trajectory.events(), NewEvent(finished, pw.ticks[-1])]
+
+
+TrialRecorder = Callable[[TrialRecord], None]
 
 
 def run_name(store: EventStore, session: str) -> str:

@@ -1,4 +1,4 @@
-"""Deterministic replay: re-execute a session's teaching commands and compare.
+"""Deterministic replay: re-execute a session's teaching commands (or a recorded run) and compare.
 
 Each robot has a replay module (named in ``app.robots``) with
 ``regenerate(events, progress) -> list[NewEvent]``:
@@ -6,7 +6,9 @@ it reads the teaching *commands* out of the stored events (which primitive was m
 key pressed, which scaffold changed), re-executes them in a fresh simulator seeded from the
 session's ``SessionStarted``, and returns the events that produces. Replay then compares them
 with the stored ones, payloads byte for byte (canonical JSON), ticks included, wall-clock times
-aside; and checks that a rebuild of the memory equals the stored projection.
+aside; and checks that a rebuild of the memory equals the stored projection. A recorded run is
+executed again from its settings (world, seed, competence or trigger, and the teaching session's
+memory at the version it ran from) by the robot's runs module, and compared the same way.
 """
 
 from __future__ import annotations
@@ -45,13 +47,17 @@ class ReplayReport:
 def replay(store: EventStore, session: str, verify: bool = True,
            progress: Progress | None = None) -> ReplayReport:
     info = store.get_session(session)
-    if info.kind != "teaching":
-        raise NotFoundError(f"session {session!r} is a {info.kind}; replay a teaching session")
-    module = robot_support(info.robot).replay()
     stored = store.read_stream(session)
-    regenerated = module.regenerate(stored, progress)
+    if info.kind == "run":  # a recorded run: executed again from its settings
+        regenerated = robot_support(info.robot).runs().regenerate(store, info)
+    elif info.kind == "teaching":
+        regenerated = robot_support(info.robot).replay().regenerate(stored, progress)
+    else:
+        raise NotFoundError(f"session {session!r} is a {info.kind}; it cannot be replayed")
     report = ReplayReport(session, len(stored), len(regenerated))
-    if verify:
+    if verify and info.kind == "run":
+        report.divergence = first_divergence(stored, regenerated)
+    elif verify:
         report.divergence = first_divergence(stored, regenerated)
         memory = projections_of(store)
         if memory.adapter(info.robot) is not None:
@@ -93,8 +99,18 @@ def _mismatch(old: StoredEvent, new: NewEvent) -> str | None:
 def _first_field(old: dict[str, Any], new: dict[str, Any]) -> tuple[str, str, str]:
     for key in sorted(set(old) | set(new)):
         if old.get(key) != new.get(key):
-            return key, _show(old.get(key)), _show(new.get(key))
+            where, a, b = _first_item(key, old.get(key), new.get(key))
+            return where, _show(a), _show(b)
     return "payload", "(canonical form differs)", ""
+
+
+def _first_item(where: str, a: Any, b: Any) -> tuple[str, Any, Any]:
+    """Descend into lists of equal length (a trajectory chunk's columns) to the first
+    differing item, e.g. ``poses[7][0]``."""
+    while isinstance(a, list) and isinstance(b, list) and len(a) == len(b):
+        n = next(i for i, (x, y) in enumerate(zip(a, b, strict=True)) if x != y)
+        where, a, b = f"{where}[{n}]", a[n], b[n]
+    return where, a, b
 
 
 def _show(value: Any, width: int = 120) -> str:

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from robota_teach.core.errors import NotFoundError, ValidationError
-from robota_teach.core.events import DomainEvent
+from robota_teach.core.events import DomainEvent, NewEvent
 from robota_teach.core.robota import network, units
 from robota_teach.core.robota.evaluation import evaluate as evaluate_goals
 from robota_teach.core.robota.evaluation import goals
@@ -35,6 +35,7 @@ from robota_teach.core.robota.events import (
 )
 from robota_teach.core.robota.lesson_format import parse_lesson
 from robota_teach.core.session import SessionStarted
+from robota_teach.core.trajectory import RetrievalRecorded
 from robota_teach.sim.robota.demonstrator import trigger_act
 from robota_teach.sim.robota.teacher import teach
 from robota_teach.sim.robota.world import RobotaWorld
@@ -218,18 +219,14 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
     current = _Session(store, session)
     world = current.world
     trigger_units = units.trigger_units(trigger, world.keys)
-    act = trigger_act(trigger)
     runs = [s for s in store.list_sessions(kind="run") if s.parent == session]
     run_name = f"{session}.run{len(runs) + 1}"
     started = SessionStarted(run_name, "robota", current.info.seed, "run", session, {
         **world.started.settings, "trigger": trigger, "parent_version": current.version,
     })
-    performer = RobotaWorld.for_run(started, network.quiet_copy(learned_network(store, session)),
-                                    world.body.slots, trigger)
-    performer.act(act)
-    performer.act(TicksWaited(RUN_TICKS))
+    performer = perform_run(started, learned_network(store, session), world.body.slots, trigger)
     store.create_session(run_name, "robota", current.info.seed, kind="run", parent=session,
-                         settings=started.settings, first_events=performer.log[1:])
+                         settings=started.settings, first_events=run_events(performer)[1:])
     fired = [f for f in performer.firings if f.driven]
     retrieved = [{"tick": f.tick, "unit": f.unit} for f in fired]
     result: dict[str, Any] = {
@@ -250,6 +247,22 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
                  _memory(world))
         result["plot"] = str(plot)
     return result
+
+
+def perform_run(started: SessionStarted, net: Any, slots: dict[int, str], trigger: str
+                ) -> RobotaWorld:
+    """The doll, learning off, shown ``trigger`` and left ``RUN_TICKS`` to answer."""
+    performer = RobotaWorld.for_run(started, network.quiet_copy(net), slots, trigger)
+    performer.act(trigger_act(trigger))
+    performer.act(TicksWaited(RUN_TICKS))
+    return performer
+
+
+def run_events(performer: RobotaWorld) -> list[NewEvent]:
+    """A run's whole stream: the doll's log, then the units its network retrieved."""
+    fired = [f for f in performer.firings if f.driven]
+    retrieval = RetrievalRecorded(tuple(f.unit for f in fired), tuple(f.tick for f in fired))
+    return [*performer.log, NewEvent(retrieval, performer.clock)]
 
 
 def evaluate(store: EventStore, session: str) -> dict[str, Any]:

@@ -21,12 +21,14 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class RobotSupport:
-    """Where a robot's teaching, memory fold and replay live (module paths, fixed in code)."""
+    """Where a robot's teaching, memory fold, replay and recorded runs live (module paths,
+    fixed in code)."""
 
     kind: str
     app_module: str
     memory_module: str | None
     replay_module: str
+    runs_module: str
 
     def app(self) -> ModuleType:
         return importlib.import_module(self.app_module)
@@ -40,15 +42,19 @@ class RobotSupport:
     def replay(self) -> ModuleType:
         return importlib.import_module(self.replay_module)
 
+    def runs(self) -> ModuleType:
+        """Recorded runs: ``regenerate(store, info)`` and ``plot(store, info, stream, out)``."""
+        return importlib.import_module(self.runs_module)
+
 
 ROBOTS: dict[str, RobotSupport] = {
     "khepera": RobotSupport(
         "khepera", "robota_teach.app.khepera", "robota_teach.app.khepera_memory",
-        "robota_teach.app.khepera_replay",
+        "robota_teach.app.khepera_replay", "robota_teach.app.khepera_runs",
     ),
     "robota": RobotSupport(
         "robota", "robota_teach.app.robota", "robota_teach.app.robota_memory",
-        "robota_teach.app.robota_replay",
+        "robota_teach.app.robota_replay", "robota_teach.app.robota_runs",
     ),
 }
 assert tuple(ROBOTS) == ROBOT_KINDS, "every robot kind needs an entry here"

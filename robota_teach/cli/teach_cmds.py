@@ -33,6 +33,7 @@ def register(app: typer.Typer) -> None:
     app.add_typer(lesson_app, name="lesson")
     app.command("run")(run)
     app.command("evaluate")(evaluate)
+    app.command("plot")(plot)
 
 
 @session_app.command("new")
@@ -132,15 +133,44 @@ def evaluate(
     ] = None,
     trials: Annotated[int, typer.Option("--trials", min=1, help="Khepera: random worlds.")] = 50,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the random worlds.")] = 0,
+    keep: Annotated[bool, typer.Option(
+        "--keep", help="Khepera: store every trial as a run session with its trajectory.")]
+    = False,
     as_json: JsonFlag = False,
 ) -> None:
-    """Measure what a session learned: success rate over trials."""
+    """Measure what a session learned: success rate over trials.
+
+    Example: robota-teach evaluate scared-of-light --trials 20 --keep (then plot
+    scared-of-light.run1 -o trial0.png draws the first trial).
+    """
     store, robot, module = _session_robot(ctx, session)
     if robot == "khepera":
-        result = module.evaluate(store, session, competence, trials, seed)
+        result = module.evaluate(store, session, competence, trials, seed, keep)
     else:
+        if keep:
+            raise ValidationError("--keep applies to a khepera session; record a robota run "
+                                  "with `run --trigger`")
         result = module.evaluate(store, session)
     render_result(result, as_json)
+
+
+def plot(
+    ctx: typer.Context,
+    run: Annotated[str, typer.Argument(help="A recorded run, such as SESSION.run1.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="Image file to write (PNG).")],
+    as_json: JsonFlag = False,
+) -> None:
+    """Draw a recorded run again from its stored trajectory (the figure of `run --plot`).
+
+    Example: robota-teach plot scared-of-light.run1 -o path.png
+    """
+    from robota_teach.app.runs import plot_run
+
+    result = plot_run(get_store(ctx, create=False), run, output)
+    if as_json:
+        print_json(result)
+    else:
+        console.print(f"Drew run {result['run']!r} to {result['plot']}.")
 
 
 def _session_robot(ctx: typer.Context, session: str) -> tuple[EventStore, str, ModuleType]:

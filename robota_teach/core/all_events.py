@@ -2,5 +2,5 @@
 
 from __future__ import annotations
 
-from robota_teach.core import khepera, retraction, robota, session  # noqa: F401
+from robota_teach.core import khepera, retraction, robota, session, trajectory  # noqa: F401
 from robota_teach.core.knn import events as knn_events  # noqa: F401
