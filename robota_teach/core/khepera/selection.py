@@ -44,11 +44,17 @@ class TraceStep:
 
 @dataclass
 class Trace:
-    """What one execution did. ``reason``: goal, done, steps, stalled (see ``execute``)."""
+    """What one execution did. ``reason``: goal, done, steps, stalled (see ``execute``).
+
+    ``task_runs`` counts task invocations that executed at least one primitive (an invocation
+    already at its goal does nothing and is not counted); ``capped_tasks`` those of them that
+    were stopped by the step cap.
+    """
 
     steps: list[TraceStep] = field(default_factory=list)
     reason: str = "done"
     capped_tasks: int = 0
+    task_runs: int = 0
 
     @property
     def primitives(self) -> tuple[str, ...]:
@@ -127,15 +133,19 @@ class Executor:
 
     def _task(self, label: str, chain: tuple[str, ...]) -> None:
         start = len(self.trace.steps)
-        while True:
-            choice = self._choose(label)
-            if choice == GOAL_LABEL:
-                return
-            if len(self.trace.steps) - start >= self.task_step_cap:
-                self.trace.capped_tasks += 1
-                return
-            if self._select(label, choice, chain) == GOAL_LABEL:
-                return
+        try:
+            while True:
+                choice = self._choose(label)
+                if choice == GOAL_LABEL:
+                    return
+                if len(self.trace.steps) - start >= self.task_step_cap:
+                    self.trace.capped_tasks += 1
+                    return
+                if self._select(label, choice, chain) == GOAL_LABEL:
+                    return
+        finally:
+            if len(self.trace.steps) > start:
+                self.trace.task_runs += 1
 
     def _behaviour(self, label: str, chain: tuple[str, ...]) -> None:
         while True:
