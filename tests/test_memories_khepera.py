@@ -125,7 +125,7 @@ def test_bad_retractions_are_refused_and_change_nothing(live_store, db_path) -> 
     before = live_store.head_position()
     for args, message in ((["--from", "9", "--to", "3"], "after"),
                           (["--from", "1", "--to", "2"], "first event"),
-                          (["--from", "900", "--to", "901"], "no events")):
+                          (["--from", "900", "--to", "901"], "beyond the end")):
         result = cli(db_path, "retract", "s", *args)
         assert result.exit_code == 1 and message in result.stderr
     assert live_store.head_position() == before

@@ -14,25 +14,27 @@ from robota_teach.storage.store import EventStore
 TOLERANCE = 1e-9
 
 
-def network_at(store: EventStore, session: str, at: int | None = None) -> tuple[Drama, int]:
+def network_at(store: EventStore, session: str, at: int | None = None,
+               include_retracted: bool = False) -> tuple[Drama, int]:
     info = store.get_session(session)
     if info.robot != "robota":
         raise ValidationError(
             f"session {session!r} is a {info.robot} session; DRAMA is Robota's network "
             "(use `memory show` for a Khepera)"
         )
-    state, position = projections_of(store).state_at(session, at)
+    state, position = projections_of(store).state_at(session, at, include_retracted)
     if state.driver is None:
         raise ValidationError(f"session {session!r} has no network at position {position}")
     return network_of(state), position
 
 
 def show(store: EventStore, session: str, at: int | None = None, limit: int = 20,
-         plot: Path | None = None) -> dict[str, Any]:
-    net, position = network_at(store, session, at)
+         plot: Path | None = None, include_retracted: bool = False) -> dict[str, Any]:
+    net, position = network_at(store, session, at, include_retracted)
     conns = sorted(net.connections(), key=lambda c: (-c.cf, c.src, c.dst))
     result: dict[str, Any] = {
-        "session": session, "at": position, "units": len(net.units),
+        "session": session, "at": position, "include_retracted": include_retracted,
+        "units": len(net.units),
         "connections": len(conns), "erased": [list(p) for p in net.erased_pairs],
         "strongest": [_connection(c) for c in conns[:limit]],
     }

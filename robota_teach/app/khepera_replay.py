@@ -20,6 +20,7 @@ from robota_teach.core.khepera.events import (
     PrimitiveMoulded,
     ScaffoldChanged,
 )
+from robota_teach.core.retraction import BOOKKEEPING
 
 Progress = Callable[[str, int, int], None]
 
@@ -29,7 +30,10 @@ def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None) 
     regenerated = [NewEvent(stored[0].event, stored[0].tick)]
     for n, item in enumerate(stored[1:], start=2):
         before = len(session.new_events)
-        _reissue(session, item)
+        if isinstance(item.event, BOOKKEEPING):  # which earlier events count has changed
+            session.refold(stored[:n])
+        else:
+            _reissue(session, item)
         produced = session.new_events[before:]
         regenerated.extend(produced if produced else [NewEvent(item.event, item.tick)])
         if progress is not None and n % 200 == 0:
@@ -55,4 +59,4 @@ def _reissue(session: TeachingSession, item: StoredEvent) -> None:
     elif isinstance(ev, CompetenceExecuted):
         session.execute(ev.action, ev.continuous)
     else:
-        session.hierarchy.apply(item)  # bookkeeping and imports: not commands
+        session.hierarchy.apply(item)  # imports: not commands

@@ -28,7 +28,7 @@ from robota_teach.core.khepera.events import (
 )
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import Executor
-from robota_teach.core.retraction import active_retractions
+from robota_teach.core.retraction import Retractions, effective_events
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.khepera import (
     DEFAULT_BARCODES,
@@ -124,9 +124,18 @@ class TeachingSession:
         self.lesson_k: int | None = None
         # Retracted events still happened to the world, but the hierarchy (what was learned,
         # which validates and executes new commands) leaves them out, as the projection does.
-        self._retracted = list(active_retractions(stored).values())
+        self._retractions = Retractions.of(stored)
         for item in stored[1:]:
             self._replay(item)
+
+    def refold(self, stored: Sequence[StoredEvent]) -> None:
+        """Fold the hierarchy again from ``stored`` (this session's events so far), leaving
+        out what its retractions name: after a retraction or restore was appended (``undo``,
+        ``episodes drop``), which changes which earlier events count. The world stays as is."""
+        self.hierarchy = Hierarchy()
+        for item in effective_events(stored):
+            self.hierarchy.apply(item)
+        self._retractions = Retractions.of(stored)
 
     # --------------------------------------------------------------- replay
     def _replay(self, item: StoredEvent) -> None:
@@ -139,7 +148,7 @@ class TeachingSession:
             self._check_state(item, ev.state)
         elif isinstance(ev, ScaffoldChanged):
             self.world.scaffold(ev.change, dict(ev.details))
-        if not any(lo <= item.position <= hi for lo, hi in self._retracted):
+        if not self._retractions.covers(item):
             self.hierarchy.apply(item)
 
     def _check_state(self, item: StoredEvent, stored: tuple[float, ...]) -> None:

@@ -9,10 +9,12 @@ from robota_teach.app.database import projections_of
 from robota_teach.core.errors import NotFoundError
 from robota_teach.core.events import NewEvent
 from robota_teach.core.retraction import (
-    EventsRetracted,
+    BOOKKEEPING_TYPES,
     RetractionRestored,
-    check_restore,
-    check_retraction,
+    Retractions,
+    retraction_at,
+    retraction_for,
+    versions_between,
 )
 from robota_teach.storage.store import EventStore
 
@@ -34,25 +36,42 @@ def rebuild(store: EventStore, session: str | None, progress: Progress | None = 
 
 def retract(store: EventStore, session: str, from_position: int, to_position: int,
             reason: str = "") -> dict[str, Any]:
-    """Leave a range of the session's events out of its memory, by appending a retraction."""
+    """Leave a range of the session's events out of its memory, by appending a retraction.
+
+    The range is given by global positions (as ``events list`` prints them) and stored as the
+    session's own stream versions; it may not reach past the session's last event.
+    """
     _teaching(store, session)
     events = store.read_stream(session)
-    check_retraction(events, from_position, to_position)
-    count = sum(1 for e in events if from_position <= e.position <= to_position)
-    retraction = NewEvent(EventsRetracted(from_position, to_position, reason), events[-1].tick)
+    inside = versions_between(events, from_position, to_position)
+    retraction = NewEvent(retraction_for(inside, reason), events[-1].tick)
     (stored,) = store.append(session, [retraction], events[-1].version)
-    return {"session": session, "retraction_position": stored.position, "events_left_out": count,
-            "from": from_position, "to": to_position}
+    return {"session": session, "retraction_position": stored.position,
+            "events_left_out": len(inside), "from": inside[0].position,
+            "to": inside[-1].position,
+            "versions": [inside[0].version, inside[-1].version]}
 
 
 def restore(store: EventStore, session: str, retraction_position: int) -> dict[str, Any]:
     """Undo a retraction: the events it named count again."""
     _teaching(store, session)
     events = store.read_stream(session)
-    check_restore(events, retraction_position)
-    restored = NewEvent(RetractionRestored(retraction_position), events[-1].tick)
+    target = retraction_at(events, retraction_position)
+    restored = NewEvent(RetractionRestored(target.version), events[-1].tick)
     (stored,) = store.append(session, [restored], events[-1].version)
     return {"session": session, "restored": retraction_position, "position": stored.position}
+
+
+def retractions_of(store: EventStore, session: str) -> Retractions:
+    """What is left out of ``session``'s memory now (dropped episodes, undone acts, retracted
+    ranges), read from its retraction and restore events alone.
+
+    For exporters that stream a long session: build this first, then keep an event ``e`` only
+    when ``retractions.kept(e)`` (or ``not retractions.covers(e)`` to keep the bookkeeping).
+    """
+    bookkeeping = [event for name in sorted(BOOKKEEPING_TYPES)
+                   for event in store.read_all(stream=session, event_type=name)]
+    return Retractions.of(sorted(bookkeeping, key=lambda e: e.position))
 
 
 def _teaching(store: EventStore, session: str) -> None:

@@ -16,22 +16,23 @@ from robota_teach.storage.store import EventStore
 WEIGHT_TOLERANCE = 1e-12
 
 
-def tables_at(store: EventStore, session: str, at: int | None = None
-              ) -> tuple[dict[str, MemoryTable], int]:
-    """Every memory table of a Khepera session at a position (default: now)."""
+def tables_at(store: EventStore, session: str, at: int | None = None,
+              include_retracted: bool = False) -> tuple[dict[str, MemoryTable], int]:
+    """Every memory table of a Khepera session at a position (default: now); retracted
+    events are left out unless ``include_retracted``."""
     info = store.get_session(session)
     if info.robot != "khepera":
         raise ValidationError(
             f"session {session!r} is a {info.robot} session; memory tables are Khepera's "
             "(use `drama show` for a Robota)"
         )
-    state, position = projections_of(store).state_at(session, at)
+    state, position = projections_of(store).state_at(session, at, include_retracted)
     return state.tables(), position
 
 
-def table_of(store: EventStore, session: str, competence: str, at: int | None = None
-             ) -> tuple[MemoryTable, int]:
-    tables, position = tables_at(store, session, at)
+def table_of(store: EventStore, session: str, competence: str, at: int | None = None,
+             include_retracted: bool = False) -> tuple[MemoryTable, int]:
+    tables, position = tables_at(store, session, at, include_retracted)
     if competence not in tables:
         known = ", ".join(sorted(tables)) or "none yet"
         raise NotFoundError(
@@ -41,10 +42,11 @@ def table_of(store: EventStore, session: str, competence: str, at: int | None = 
     return tables[competence], position
 
 
-def show(store: EventStore, session: str, competence: str, at: int | None = None
-         ) -> dict[str, Any]:
-    table, position = table_of(store, session, competence, at)
+def show(store: EventStore, session: str, competence: str, at: int | None = None,
+         include_retracted: bool = False) -> dict[str, Any]:
+    table, position = table_of(store, session, competence, at, include_retracted)
     return {"session": session, "competence": competence, "at": position,
+            "include_retracted": include_retracted,
             "size": len(table), "k": table.effective_k(), "k_rule": table.k is None,
             "weights": _weights(table),
             "rows": [{"features": _named(table, f), "label": label}

@@ -138,12 +138,19 @@ class MemoryProjections:
         count = int(saved["events"]) + len(tail)
         return LiveMemory(state, max(position, _last(tail)), count, len(tail))
 
-    def state_at(self, session: str, position: int | None = None) -> tuple[Any, int]:
-        """The session's memory at a global position (default: now), and that position."""
+    def state_at(self, session: str, position: int | None = None,
+                 include_retracted: bool = False) -> tuple[Any, int]:
+        """The session's memory at a global position (default: now), and that position.
+
+        ``include_retracted``: as if no retraction had been made (a full fold, no checkpoint).
+        """
         adapter = self._teaching_adapter(session)
         upto = self.store.head_position() if position is None else position
         if upto < 0:
             raise ValidationError(f"--at must be a position (>= 0), not {upto}")
+        if include_retracted:
+            events = list(self.store.read_all(stream=session, until=upto))
+            return fold(adapter, events, include_retracted=True), upto
         live = self._load(adapter, session, upto)
         return live.state, upto
 

@@ -291,7 +291,9 @@ def drama_erase(store: EventStore, session: str, modality_a: str, modality_b: st
 
 
 def drama_export(store: EventStore, session: str, path: Path) -> dict[str, Any]:
-    knowledge = network.export(_Session(store, session).world.net)
+    """Write the network as its memory projection has it (retracted events left out)."""
+    _Session(store, session)  # a robota teaching session that replays
+    knowledge = network.export(learned_network(store, session))
     text = json.dumps(knowledge, sort_keys=True, indent=1)
     try:
         Path(path).write_text(text + "\n", encoding="utf-8")

@@ -96,6 +96,11 @@ def new_typer(help_text: str) -> typer.Typer:
 
 
 JsonFlag = Annotated[bool, typer.Option("--json", help="Print JSON instead of text or tables.")]
+IncludeRetractedFlag = Annotated[
+    bool,
+    typer.Option("--include-retracted",
+                 help="Count retracted events too (dropped episodes, undone acts)."),
+]
 
 
 def print_json(value: Any) -> None:

@@ -10,7 +10,13 @@ from rich.table import Table
 
 from robota_teach.app import memory as memory_service
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
+from robota_teach.cli.framework import (
+    IncludeRetractedFlag,
+    JsonFlag,
+    console,
+    new_typer,
+    print_json,
+)
 from robota_teach.core.errors import ValidationError
 
 memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
@@ -30,15 +36,23 @@ def show(
     session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
     competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
     at: At = None,
+    include_retracted: IncludeRetractedFlag = False,
     as_json: JsonFlag = False,
 ) -> None:
-    """Show a memory table: its rows, feature weights, k and size."""
-    data = memory_service.show(get_store(ctx, create=False), session, competence, at)
+    """Show a memory table: its rows, feature weights, k and size.
+
+    Retracted events (dropped episodes, undone acts) are left out unless --include-retracted.
+
+    Example: robota-teach memory show k1 Avoid --at 12 --include-retracted
+    """
+    data = memory_service.show(get_store(ctx, create=False), session, competence, at,
+                               include_retracted)
     if as_json:
         print_json(data)
         return
     console.print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
-                  f"{data['size']} rows, k = {data['k']}" + (" (k rule)" if data["k_rule"] else ""))
+                  f"{data['size']} rows, k = {data['k']}" + (" (k rule)" if data["k_rule"] else "")
+                  + (", retracted events included" if include_retracted else ""))
     console.print(weights_table(data["weights"]))
     shown = data["rows"][:SHOW_ROWS]
     rows = Table("#", "label", *data["weights"], title="rows"

@@ -15,7 +15,13 @@ from rich.table import Table
 
 from robota_teach.app import drama_memory
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
+from robota_teach.cli.framework import (
+    IncludeRetractedFlag,
+    JsonFlag,
+    console,
+    new_typer,
+    print_json,
+)
 from robota_teach.core.errors import ValidationError
 
 SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
@@ -102,10 +108,15 @@ def drama_show(
     = None,
     limit: Annotated[int, typer.Option("--limit", min=1, help="How many to list.")] = 20,
     plot: Annotated[Path | None, typer.Option("--plot", help="Heatmap of cf to a PNG.")] = None,
+    include_retracted: IncludeRetractedFlag = False,
     as_json: JsonFlag = False,
 ) -> None:
-    """The strongest connections of the session's network, by unit name, with tp and cf."""
-    result = drama_memory.show(get_store(ctx, create=False), session, at, limit, plot)
+    """The strongest connections of the session's network, by unit name, with tp and cf.
+
+    Retracted events (dropped episodes, undone acts) are left out unless --include-retracted.
+    """
+    result = drama_memory.show(get_store(ctx, create=False), session, at, limit, plot,
+                               include_retracted)
     if as_json:
         print_json(result)
         return

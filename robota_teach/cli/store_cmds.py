@@ -10,7 +10,13 @@ import typer
 from rich.table import Table
 
 from robota_teach.cli.context import db_target, get_store
-from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
+from robota_teach.cli.framework import (
+    IncludeRetractedFlag,
+    JsonFlag,
+    console,
+    new_typer,
+    print_json,
+)
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
 from robota_teach.storage.database import describe
@@ -110,12 +116,21 @@ def export(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="Session to export.")],
     output: Annotated[Path, typer.Option("-o", "--output", help="JSON Lines file to write.")],
+    include_retracted: IncludeRetractedFlag = False,
 ) -> None:
-    """Export a session's events to a JSON Lines file (a header line, then one event a line)."""
+    """Export a session's events to a JSON Lines file (a header line, then one event a line).
+
+    Retracted events (dropped episodes, undone acts) are left out unless --include-retracted
+    is given; only a file with every event can be imported again.
+
+    Example: robota-teach export k1 -o k1.jsonl --include-retracted
+    """
     store = get_store(ctx, create=False)
-    lines = list(export_lines(store, session))
+    lines = list(export_lines(store, session, include_retracted))
     output.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
-    console.print(f"Exported {len(lines) - 1} events of {session!r} to {output}.")
+    left_out = json.loads(lines[0]).get("left_out", 0)
+    note = f" ({left_out} retracted left out)" if left_out else ""
+    console.print(f"Exported {len(lines) - 1} events of {session!r} to {output}{note}.")
 
 
 def import_(

@@ -11,7 +11,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import Any, Protocol
 
 from robota_teach.core.events import StoredEvent
-from robota_teach.core.retraction import BOOKKEEPING, active_retractions, effective_events
+from robota_teach.core.retraction import BOOKKEEPING, Retractions, effective_events
 
 Progress = Callable[[int, int], None]
 
@@ -31,9 +31,15 @@ class FoldAdapter(Protocol):
 
 
 def fold(adapter: FoldAdapter, events: Sequence[StoredEvent],
-         progress: Progress | None = None) -> Any:
-    """A full rebuild: every effective (not retracted) event, from an empty memory."""
-    kept = effective_events(events)
+         progress: Progress | None = None, include_retracted: bool = False) -> Any:
+    """A full rebuild: every effective (not retracted) event, from an empty memory.
+
+    ``include_retracted`` folds the retracted events too (as if no retraction had been made).
+    """
+    if include_retracted:
+        kept = [e for e in events if not isinstance(e.event, BOOKKEEPING)]
+    else:
+        kept = effective_events(events)
     state = adapter.start()
     for n, stored in enumerate(kept, start=1):
         state = adapter.apply(state, stored)
@@ -47,18 +53,23 @@ def fold_tail(adapter: FoldAdapter, state: Any, history: Sequence[StoredEvent],
     """Advance ``state`` (the fold of ``history``) by ``tail``.
 
     Plain events are applied one by one. A retraction or restore changes which earlier events
-    count, so it triggers a rebuild over everything seen so far.
+    count, so it triggers a rebuild over everything seen so far: once for a run of consecutive
+    bookkeeping events (one drop may be several retractions, valid only together).
     """
     seen = list(history)
-    ranges = list(active_retractions(seen).values())
+    retractions = Retractions.of(seen)
+    stale = False
     for stored in tail:
         seen.append(stored)
         if isinstance(stored.event, BOOKKEEPING):
-            state = fold(adapter, seen)
-            ranges = list(active_retractions(seen).values())
-        elif not any(lo <= stored.position <= hi for lo, hi in ranges):
+            retractions.add(stored)
+            stale = True
+            continue
+        if stale:
+            state, stale = fold(adapter, seen[:-1]), False
+        if not retractions.covers(stored):
             state = adapter.apply(state, stored)
-    return state
+    return fold(adapter, seen) if stale else state
 
 
 def first_difference(left: Any, right: Any, path: str = "") -> str | None:

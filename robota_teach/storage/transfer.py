@@ -13,6 +13,7 @@ from typing import Any
 
 from robota_teach.core.errors import InvalidEventError, ValidationError
 from robota_teach.core.events import canonical_json, decode
+from robota_teach.core.retraction import BOOKKEEPING_TYPES, check_stream, effective_events
 from robota_teach.core.session import ROBOT_KINDS, SessionStarted
 from robota_teach.storage.store import EventStore, RawEvent, SessionInfo
 
@@ -21,14 +22,25 @@ FORMAT_VERSION = 1
 EVENT_KEYS = {"version", "type", "schema_version", "payload", "tick", "recorded_at"}
 
 
-def export_lines(store: EventStore, session: str) -> Iterator[str]:
-    """The lines (without newlines) of a session's export file."""
+def export_lines(store: EventStore, session: str, include_retracted: bool = True
+                 ) -> Iterator[str]:
+    """The lines (without newlines) of a session's export file.
+
+    With ``include_retracted`` (a copy to import elsewhere) every event, as stored. Without, the
+    events the memory is folded from: retracted events and the retractions themselves are left
+    out, their count is in the header (``left_out``), and ``import`` refuses the file, since a
+    session cannot go on from a log with holes in it.
+    """
     info = store.get_session(session)
     raws = store.read_raw(session)
-    yield canonical_json(
-        {"format": FORMAT_NAME, "format_version": FORMAT_VERSION, "session": info.to_dict(),
-         "events": len(raws)}
-    )
+    header: dict[str, Any] = {"format": FORMAT_NAME, "format_version": FORMAT_VERSION,
+                              "session": info.to_dict()}
+    if not include_retracted:
+        kept = {e.version for e in effective_events(store.read_stream(session))}
+        if len(kept) < len(raws):
+            header["left_out"] = len(raws) - len(kept)
+            raws = [raw for raw in raws if raw.version in kept]
+    yield canonical_json({**header, "events": len(raws)})
     for raw in raws:
         yield canonical_json(
             {"version": raw.version, "type": raw.event_type, "schema_version": raw.schema_version,
@@ -64,6 +76,11 @@ def _parse_header(line: str, source: str) -> tuple[SessionInfo, int]:
     header = _load(line, 1, source)
     if header.get("format") != FORMAT_NAME:
         raise ValidationError(f"{source} is not a robota-teach export (no format header)")
+    if header.get("left_out"):
+        raise ValidationError(
+            f"{source} leaves out {header['left_out']} retracted event(s), so it cannot become a "
+            "session; export it with --include-retracted to copy the whole session"
+        )
     version = header.get("format_version")
     if not isinstance(version, int) or version > FORMAT_VERSION:
         raise ValidationError(
@@ -115,3 +132,6 @@ def _check_events(raws: list[RawEvent], info: SessionInfo, count: int, source: s
     first = decode(raws[0].event_type, raws[0].schema_version, raws[0].payload) if raws else None
     if not isinstance(first, SessionStarted) or first.name != info.name:
         raise ValidationError(f"{source}: the first event must start session {info.name!r}")
+    bookkeeping = [(raw.version, decode(raw.event_type, raw.schema_version, raw.payload))
+                   for raw in raws if raw.event_type in BOOKKEEPING_TYPES]
+    check_stream(bookkeeping, where=lambda version: f"{source} line {version + 1}")
