@@ -146,7 +146,8 @@ def test_replay_verifies_and_names_a_tampered_position(live_store, db_path) -> N
     conn.close()
     bad = cli(db_path, "replay", "s", "--verify")
     assert bad.exit_code == 1
-    assert f"position {target.position}" in bad.stderr and "field 'state[0]': stored 1.0" in bad.stderr
+    assert f"position {target.position}" in bad.stderr
+    assert "field 'state[0]': stored 1.0" in bad.stderr
 
 
 def test_check_finds_a_projection_that_drifted(live_store, db_path) -> None:
