@@ -7,6 +7,7 @@ from typing import Annotated
 import typer
 
 from robota_teach.cli import (
+    console_cmds,
     demo_cmds,
     khepera_cmds,
     maintenance_cmds,
@@ -40,5 +41,5 @@ def main(
 
 
 for module in (demo_cmds, teach_cmds, khepera_cmds, robota_cmds, memory_cmds,
-               maintenance_cmds, store_cmds):
+               maintenance_cmds, store_cmds, console_cmds):
     module.register(app)
