@@ -1,8 +1,9 @@
 """Application functions for Khepera sessions: create, teach step by step, lessons, run, evaluate.
 
-Each command reads the session's events, rebuilds the world and the hierarchy from them (see
-``khepera_world.TeachingSession``), carries out its acts, and appends every new event in ONE
-``store.append`` with the expected version, after all validation and simulation succeeded.
+Each teaching command opens the session's live teaching session (``app.live``: the world
+resumed from its latest checkpoint, the hierarchy from the memory projection), does its act,
+which appends every new event in ONE ``store.append`` with the expected version after all
+validation and simulation succeeded, and returns the act's result as a dict.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import Any
 from robota_teach.app.khepera_eval import evaluate_session, run_session
 from robota_teach.app.khepera_lessons import teach_lesson
 from robota_teach.app.khepera_world import TeachingSession
+from robota_teach.app.live_khepera import SCAFFOLD_ALIASES, KheperaLive
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.events import LEVELS
 from robota_teach.sim.khepera import load_world
@@ -21,16 +23,6 @@ from robota_teach.storage.store import EventStore, SessionInfo
 
 DEFAULT_WORLD = "obstacle-room"
 Progress = Callable[[str, int, int], None]
-
-SCAFFOLD_ALIASES = {
-    "object-place": "object_placed",
-    "object-remove": "object_removed",
-    "lamp": "lamp_switched",
-    "robot-move": "robot_moved",
-    "container-place": "container_placed",
-    "container-remove": "container_removed",
-}
-
 
 def world_settings(world: str | None) -> dict[str, Any]:
     """Session settings for a world given by built-in name or file (default: DEFAULT_WORLD)."""
@@ -44,28 +36,13 @@ def new_session(store: EventStore, name: str, seed: int, world: str | None) -> S
     return store.create_session(name, "khepera", seed, settings=world_settings(world))
 
 
+def open_live(store: EventStore, session: str) -> KheperaLive:
+    """The session's live teaching session (resumed from its latest world checkpoint)."""
+    return KheperaLive.open(store, session)
+
+
 def open_session(store: EventStore, session: str) -> TeachingSession:
-    info = store.get_session(session)
-    if info.robot != "khepera":
-        raise ValidationError(f"session {session!r} is a {info.robot} session; this command "
-                              "teaches a khepera")
-    if info.kind != "teaching":
-        raise ValidationError(f"session {session!r} is a recorded {info.kind}, not a teaching "
-                              "session")
-    return TeachingSession(store.read_stream(session))
-
-
-def _commit(store: EventStore, teaching: TeachingSession) -> dict[str, Any]:
-    store.append(teaching.name, teaching.new_events, expected_version=teaching.version)
-    h = teaching.hierarchy
-    return {
-        "session": teaching.name,
-        "events": len(teaching.new_events),
-        "learning": h.active,
-        "level": h.active_level,
-        "state": list(teaching.world.state),
-        "tick": int(teaching.sim.tick),
-    }
+    return open_live(store, session).teaching
 
 
 def mould(store: EventStore, session: str, action: str, times: int = 1,
@@ -73,10 +50,7 @@ def mould(store: EventStore, session: str, action: str, times: int = 1,
     """Mould ``action`` ``times`` times (intermediate mode when not learning)."""
     if times < 1:
         raise ValidationError("--times must be 1 or more")
-    teaching = open_session(store, session)
-    for _ in range(times):
-        teaching.mould(action, continuous)
-    return _commit(store, teaching)
+    return open_live(store, session).mould(action, times, continuous).to_dict()
 
 
 def learn_start(store: EventStore, session: str, level: str, label: str,
@@ -84,47 +58,34 @@ def learn_start(store: EventStore, session: str, level: str, label: str,
     """Start learning ``label`` at ``level``; ``k`` overrides its memory's k rule."""
     if level not in LEVELS:
         raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
-    teaching = open_session(store, session)
-    teaching.start(level, label, k)
-    return _commit(store, teaching)
+    return open_live(store, session).learn_start(level, label, k).to_dict()
 
 
 def learn_stop(store: EventStore, session: str) -> dict[str, Any]:
-    teaching = open_session(store, session)
-    teaching.stop()
-    return _commit(store, teaching)
+    return open_live(store, session).learn_stop().to_dict()
 
 
 def goal(store: EventStore, session: str) -> dict[str, Any]:
-    teaching = open_session(store, session)
-    teaching.goal()
-    return _commit(store, teaching)
+    return open_live(store, session).goal().to_dict()
 
 
 def negative(store: EventStore, session: str, rejected: str, action: str,
              continuous: bool = False) -> dict[str, Any]:
-    teaching = open_session(store, session)
-    teaching.negative(rejected, action, continuous)
-    return _commit(store, teaching)
+    return open_live(store, session).negative(rejected, action, continuous).to_dict()
 
 
 def scaffold(store: EventStore, session: str, change: str, details: dict[str, Any]
              ) -> dict[str, Any]:
     """Change the environment; ``change`` is a CLI name (object-place, lamp, ...)."""
-    kind = SCAFFOLD_ALIASES.get(change, change)
-    if kind not in SCAFFOLD_ALIASES.values():
+    if SCAFFOLD_ALIASES.get(change, change) not in SCAFFOLD_ALIASES.values():
         raise ValidationError(f"unknown scaffold {change!r}; expected one of "
                               f"{', '.join(SCAFFOLD_ALIASES)}")
-    teaching = open_session(store, session)
-    teaching.scaffold(kind, **details)
-    return _commit(store, teaching)
+    return open_live(store, session).scaffold(change, details).to_dict()
 
 
 def show(store: EventStore, session: str) -> dict[str, Any]:
-    """The hierarchy and world of a session, rebuilt from its events."""
-    teaching = open_session(store, session)
-    return {"session": session, **teaching.hierarchy.summary(),
-            "state": list(teaching.world.state), "tick": int(teaching.sim.tick)}
+    """The hierarchy and world of a session now (see ``KheperaLive.view``)."""
+    return open_live(store, session).view()
 
 
 def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: int | None,

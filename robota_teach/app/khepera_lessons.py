@@ -1,8 +1,9 @@
 """Running a Khepera lesson file: parse and validate it, let its scripted teachers teach, store.
 
 A lesson into a new session creates the session and appends every event in the same
-transaction (``create_session(first_events=...)``); a lesson into an existing session resumes
-its world and appends with the expected version. Nothing is written if anything fails.
+transaction (``create_session(first_events=...)``, with a world checkpoint after them); a lesson
+into an existing session resumes it as a live session (``app.live``) and appends with the
+expected version. Nothing is written if anything fails.
 """
 
 from __future__ import annotations
@@ -14,8 +15,11 @@ from typing import Any
 import numpy as np
 
 from robota_teach.app.khepera_world import TeachingSession
+from robota_teach.app.live_khepera import KheperaLive
+from robota_teach.app.live_session import create_session
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.events import StoredEvent
+from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.lesson_format import Lesson, TeachStep, parse_lesson
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.khepera import WorldSpec, load_world
@@ -63,31 +67,33 @@ def teach_lesson(store: EventStore, path: Path, session: str | None, seed: int |
         info = store.get_session(name)
         if info.robot != "khepera" or info.kind != "teaching":
             raise ValidationError(f"session {name!r} is not a khepera teaching session")
-        teaching = TeachingSession(store.read_stream(name))
         run_seed = info.seed if seed is None else seed
-    else:
-        run_seed = lesson.seed if seed is None else seed
-        world, world_name = lesson_world(lesson, path)
-        settings: dict[str, Any] = {"world": world, "world_name": world_name,
-                                    "lesson": lesson.name}
-        if lesson.evaluation is not None:
-            settings["evaluation"] = evaluation_settings(lesson)
-        teaching = fresh_session(name, run_seed, settings)
+        live = KheperaLive(store, info)
+        _, stored = live.teach_with(lambda t: teach_steps(t, lesson, run_seed, progress))
+        return lesson_report(name, lesson, run_seed, live.hierarchy, len(stored))
+    run_seed = lesson.seed if seed is None else seed
+    world, world_name = lesson_world(lesson, path)
+    settings: dict[str, Any] = {"world": world, "world_name": world_name, "lesson": lesson.name}
+    if lesson.evaluation is not None:
+        settings["evaluation"] = evaluation_settings(lesson)
+    teaching = fresh_session(name, run_seed, settings)
     teach_steps(teaching, lesson, run_seed, progress)
-    if existing:
-        store.append(name, teaching.new_events, expected_version=teaching.version)
-    else:
-        store.create_session(name, "khepera", run_seed, settings=teaching.settings,
-                             first_events=teaching.new_events)
-    effort = teaching.hierarchy.effort_dict()
+    started = SessionStarted(name, "khepera", run_seed, "teaching", None, teaching.settings)
+    create_session(store, started, teaching.new_events, teaching.sim.to_state)
+    return lesson_report(name, lesson, run_seed, teaching.hierarchy, len(teaching.new_events))
+
+
+def lesson_report(name: str, lesson: Lesson, seed: int, hierarchy: Hierarchy, events: int
+                  ) -> dict[str, Any]:
+    effort = hierarchy.effort_dict()
     return {
         "session": name,
         "lesson": lesson.name,
         "robot": "khepera",
-        "seed": run_seed,
+        "seed": seed,
         "effort": effort,
-        "totals": totals(effort, len(teaching.new_events)),
-        "top": teaching.hierarchy.top,
+        "totals": totals(effort, events),
+        "top": hierarchy.top,
     }
 
 

@@ -57,6 +57,7 @@ def _reissue(session: TeachingSession, item: StoredEvent) -> None:
     elif isinstance(ev, ScaffoldChanged):
         session.scaffold(ev.change, **dict(ev.details))
     elif isinstance(ev, CompetenceExecuted):
-        session.execute(ev.action, ev.continuous)
+        session.execute(ev.action, ev.continuous,
+                        stop_after=len(ev.executed) if ev.stopped else None)
     else:
         session.hierarchy.apply(item)  # imports: not commands

@@ -1,15 +1,16 @@
-"""A Khepera teaching session being worked on: the replayed world, the hierarchy, new events.
+"""A Khepera teaching session being worked on: the world, the hierarchy, the new events.
 
-Every command rebuilds this from the stored events: a fresh simulator reset with the session's
-seed, then every recorded mould, execution and scaffold replayed in order (checking that each
-regenerated state equals the stored one), while the hierarchy folds the same events. The command
-then adds its own acts, which are validated by the fold, and the app appends ``new_events`` in
-one call.
+A session is rebuilt either from the start (``TeachingSession(stored)``: a fresh simulator reset
+with the session's seed, every recorded mould, execution and scaffold replayed in order, checking
+that each regenerated state equals the stored one, while the hierarchy folds the same events) or
+from a checkpoint (``TeachingSession.resume``: a restored world and the memory projection's
+hierarchy, see ``app.live``). Acts are then validated by the fold and kept in ``new_events`` for
+one append.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any
 
 from robota_teach.core.errors import RobotaTeachError, ValidationError
@@ -27,8 +28,8 @@ from robota_teach.core.khepera.events import (
     ScaffoldChanged,
 )
 from robota_teach.core.khepera.hierarchy import Hierarchy
-from robota_teach.core.khepera.selection import Executor
-from robota_teach.core.retraction import Retractions, effective_events
+from robota_teach.core.khepera.selection import Executor, TraceStep
+from robota_teach.core.retraction import effective_events
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.khepera import (
     DEFAULT_BARCODES,
@@ -54,10 +55,21 @@ class World:
     but ``reset``, ``step`` and the scaffolding calls may touch the simulator's generator.
     """
 
+    journal: list[tuple[str, dict[str, Any]]] | None = None
+    """When a list, every step's (primitive, info) is appended to it (for reports)."""
+
     def __init__(self, spec: WorldSpec, seed: int) -> None:
         self.sim = KheperaSim(spec)
         state, _ = self.sim.reset(seed=seed)
         self.state = _tuple(state)
+
+    @classmethod
+    def restored(cls, spec: WorldSpec, data: dict[str, Any]) -> World:
+        """The world a ``sim.to_state()`` checkpoint describes (ValidationError if not one)."""
+        world = cls.__new__(cls)
+        world.sim = KheperaSim.from_state(spec, data)
+        world.state = _tuple(world.sim.state_vector())
+        return world
 
     def state_vector(self) -> tuple[float, ...]:
         return self.state
@@ -65,6 +77,8 @@ class World:
     def step(self, primitive: str, continuous: bool = False) -> tuple[Any, dict[str, Any]]:
         state, info = self.sim.step(primitive, continuous=continuous)
         self.state = _tuple(state)
+        if self.journal is not None:
+            self.journal.append((primitive, info))
         return self.state, info
 
     def scaffold(self, change: str, details: dict[str, Any]) -> None:
@@ -104,60 +118,91 @@ def apply_scaffold(sim: KheperaSim, change: str, d: dict[str, Any]) -> None:
         raise ValidationError(f"scaffold {change}: missing detail {exc.args[0]!r}") from None
 
 
+def replay_world(world: World, session: str, items: Iterable[StoredEvent]) -> None:
+    """Re-drive ``world`` through the stored events' moves and scaffolds, checking each stored
+    state against the regenerated one (ReplayDivergedError where they differ)."""
+    for item in items:
+        ev = item.event
+        if isinstance(ev, PrimitiveMoulded | NegativeExampleMarked | CompetenceExecuted):
+            _check_state(session, item, ev.state, world.state)
+            for primitive in ev.executed:
+                world.step(primitive, continuous=ev.continuous)
+        elif isinstance(ev, GoalMarked):
+            _check_state(session, item, ev.state, world.state)
+        elif isinstance(ev, ScaffoldChanged):
+            world.scaffold(ev.change, dict(ev.details))
+
+
+def _check_state(session: str, item: StoredEvent, stored: tuple[float, ...],
+                 regenerated: tuple[float, ...]) -> None:
+    if tuple(stored) != regenerated:
+        raise ReplayDivergedError(
+            f"replay of session {session!r} diverged at version {item.version} "
+            f"({item.event_type}): stored state {list(stored)} != regenerated "
+            f"{list(regenerated)}"
+        )
+
+
+def started_event(stored: Sequence[StoredEvent]) -> SessionStarted:
+    """The khepera ``SessionStarted`` a stream begins with (ValidationError if it does not)."""
+    if not stored or not isinstance(stored[0].event, SessionStarted):
+        raise ValidationError("a session stream must start with SessionStarted")
+    started = stored[0].event
+    if started.robot != "khepera":
+        raise ValidationError(f"session {started.name!r} is a {started.robot} session, "
+                              "not a khepera one")
+    return started
+
+
+def hierarchy_of(stored: Sequence[StoredEvent]) -> Hierarchy:
+    """The hierarchy teaching commands see after ``stored``, as the memory projection has it.
+
+    Retracted events still happened to the world, but the hierarchy (what was learned, which
+    validates and executes new commands) leaves them out.
+    """
+    hierarchy = Hierarchy()
+    for item in effective_events(stored):
+        hierarchy.apply(item)
+    return hierarchy
+
+
+StepWatcher = Callable[[TraceStep], bool]
+"""Called after every primitive of an execution; returning False stops the execution there."""
+
+
 class TeachingSession:
-    """Replays a session's stored events, then records new teaching acts."""
+    """A session's world and hierarchy; records new teaching acts into ``new_events``."""
 
     def __init__(self, stored: Sequence[StoredEvent]) -> None:
-        if not stored or not isinstance(stored[0].event, SessionStarted):
-            raise ValidationError("a session stream must start with SessionStarted")
-        started = stored[0].event
-        if started.robot != "khepera":
-            raise ValidationError(f"session {started.name!r} is a {started.robot} session, "
-                                  "not a khepera one")
+        """Replay ``stored`` (the whole stream) from the start."""
+        started = started_event(stored)
+        self._setup(started, World(WorldSpec.from_dict(dict(started.settings)["world"]),
+                                   started.seed), hierarchy_of(stored), len(stored))
+        replay_world(self.world, self.name, stored[1:])
+
+    @classmethod
+    def resume(cls, started: SessionStarted, world: World, hierarchy: Hierarchy,
+               version: int) -> TeachingSession:
+        """A session at stream ``version`` whose world and hierarchy are already rebuilt."""
+        session = cls.__new__(cls)
+        session._setup(started, world, hierarchy, version)
+        return session
+
+    def _setup(self, started: SessionStarted, world: World, hierarchy: Hierarchy,
+               version: int) -> None:
         self.name = started.name
         self.settings = dict(started.settings)
-        self.world = World(WorldSpec.from_dict(self.settings["world"]), started.seed)
-        self.hierarchy = Hierarchy()
-        self.hierarchy.apply(stored[0])
-        self.version = len(stored)
+        self.world = world
+        self.hierarchy = hierarchy
+        self.version = version
         self.new_events: list[NewEvent] = []
         self.lesson_k: int | None = None
-        # Retracted events still happened to the world, but the hierarchy (what was learned,
-        # which validates and executes new commands) leaves them out, as the projection does.
-        self._retractions = Retractions.of(stored)
-        for item in stored[1:]:
-            self._replay(item)
 
     def refold(self, stored: Sequence[StoredEvent]) -> None:
         """Fold the hierarchy again from ``stored`` (this session's events so far), leaving
         out what its retractions name: after a retraction or restore was appended (``undo``,
         ``episodes drop``), which changes which earlier events count. The world stays as is."""
-        self.hierarchy = Hierarchy()
-        for item in effective_events(stored):
-            self.hierarchy.apply(item)
-        self._retractions = Retractions.of(stored)
-
-    # --------------------------------------------------------------- replay
-    def _replay(self, item: StoredEvent) -> None:
-        ev = item.event
-        if isinstance(ev, PrimitiveMoulded | NegativeExampleMarked | CompetenceExecuted):
-            self._check_state(item, ev.state)
-            for primitive in ev.executed:
-                self.world.step(primitive, continuous=ev.continuous)
-        elif isinstance(ev, GoalMarked):
-            self._check_state(item, ev.state)
-        elif isinstance(ev, ScaffoldChanged):
-            self.world.scaffold(ev.change, dict(ev.details))
-        if not self._retractions.covers(item):
-            self.hierarchy.apply(item)
-
-    def _check_state(self, item: StoredEvent, stored: tuple[float, ...]) -> None:
-        if tuple(stored) != self.world.state:
-            raise ReplayDivergedError(
-                f"replay of session {self.name!r} diverged at version {item.version} "
-                f"({item.event_type}): stored state {list(stored)} != regenerated "
-                f"{list(self.world.state)}"
-            )
+        self.hierarchy = hierarchy_of(stored)
 
     # ------------------------------------------------------------ recording
     @property
@@ -189,14 +234,32 @@ class TeachingSession:
                 f"unknown action {action!r}; valid actions: {', '.join(self.hierarchy.actions())}"
             )
 
-    def _run_action(self, action: str, continuous: bool) -> tuple[tuple[str, ...], bool]:
+    def _run_action(self, action: str, continuous: bool, watch: StepWatcher | None = None,
+                    stop_after: int | None = None) -> tuple[tuple[str, ...], bool, bool]:
+        """Run ``action``: (primitives run, capped, stopped). ``watch`` sees every primitive and
+        may stop the run; ``stop_after`` stops it after that many primitives (a replay)."""
         self.check_action(action)
         if action in PRIMITIVES:
-            self.world.step(action, continuous=continuous)
-            return (action,), False
-        trace = Executor(self.hierarchy, self.world, MOULD_STEP_CAP, continuous,
-                         MOULD_STEP_CAP).run(action)
-        return trace.primitives, trace.capped_tasks > 0 or trace.reason == "steps"
+            state = self.world.state
+            _, info = self.world.step(action, continuous=continuous)
+            if watch is not None:
+                watch(TraceStep(state, (action,), bool(info.get("collided", False))))
+            return (action,), False, False
+        executor = Executor(self.hierarchy, self.world, MOULD_STEP_CAP, continuous,
+                            MOULD_STEP_CAP)
+        stopped = False
+
+        def should_stop() -> bool:
+            nonlocal stopped
+            steps = executor.trace.steps
+            replayed = stop_after is not None and len(steps) >= stop_after
+            stopped = replayed or (watch is not None and not watch(steps[-1]))
+            return stopped
+
+        if watch is not None or stop_after is not None:
+            executor.should_stop = should_stop
+        trace = executor.run(action)
+        return trace.primitives, trace.capped_tasks > 0 or trace.reason == "steps", stopped
 
     def mould(self, action: str, continuous: bool = False) -> None:
         """One moulding step (learning) or, when not learning, an intermediate-mode execution."""
@@ -208,14 +271,16 @@ class TeachingSession:
         state = self.world.state
         self.check_action(action)
         self.hierarchy.apply(PrimitiveMoulded(action, continuous, state, ()))  # validate first
-        executed, _ = self._run_action(action, continuous)
+        executed, _, _ = self._run_action(action, continuous)
         event = PrimitiveMoulded(action, continuous, state, executed)
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 
-    def execute(self, action: str, continuous: bool = False) -> CompetenceExecuted:
+    def execute(self, action: str, continuous: bool = False, watch: StepWatcher | None = None,
+                stop_after: int | None = None) -> CompetenceExecuted:
+        """Intermediate mode: run ``action`` to put the robot in place (see ``_run_action``)."""
         state = self.world.state
-        executed, capped = self._run_action(action, continuous)
-        event = CompetenceExecuted(action, continuous, state, executed, capped)
+        executed, capped, stopped = self._run_action(action, continuous, watch, stop_after)
+        event = CompetenceExecuted(action, continuous, state, executed, capped, stopped)
         self.record(event)
         return event
 
@@ -228,7 +293,7 @@ class TeachingSession:
         if rejected != GOAL_LABEL:
             self.check_action(rejected)
         self.hierarchy.apply(NegativeExampleMarked(state, rejected, action, continuous, ()))
-        executed, _ = self._run_action(action, continuous)
+        executed, _, _ = self._run_action(action, continuous)
         event = NegativeExampleMarked(state, rejected, action, continuous, executed)
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 

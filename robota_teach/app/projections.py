@@ -12,7 +12,8 @@ positions, which time travel visits most, stay densely covered.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -59,6 +60,7 @@ class MemoryProjections:
         self._adapters = adapters
         self._live: dict[str, LiveMemory] = {}
         self._robots: dict[str, tuple[str, str]] = {}
+        self._prefolded: dict[str, Any] = {}
 
     def adapter(self, robot: str) -> FoldAdapter | None:
         if self._adapters is not None:
@@ -84,7 +86,7 @@ class MemoryProjections:
         if any(isinstance(e.event, BOOKKEEPING) for e in stored):
             history = self.store.read_all(stream=stream, until=stored[0].position - 1)
             live.state = fold_tail(adapter, live.state, list(history), stored)
-        else:
+        elif self._prefolded.get(stream) is not live.state:
             for event in stored:
                 live.state = adapter.apply(live.state, event)
         live.position = stored[-1].position
@@ -117,6 +119,37 @@ class MemoryProjections:
                 self._robots[stream] = (info.robot, info.kind)
         robot, kind = self._robots[stream]
         return self.adapter(robot) if kind == "teaching" else None
+
+    # ---- a writer that folds for itself (app.live) ----------------------------------------
+
+    def live_state(self, session: str, last: int | None = None) -> Any:
+        """The teaching session's memory after its last event (at position ``last`` when
+        given), kept here for the next append.
+
+        The object is the projection's own: a caller that folds its new events into it before
+        appending says so with :meth:`prefolded`, and must :meth:`forget` the session if it
+        changed the object without appending.
+        """
+        live = self._live.get(session)
+        if live is None or (last is not None and live.position != last):
+            adapter = self._teaching_adapter(session)
+            live = self._live[session] = self._load(adapter, session, self.store.head_position())
+        return live.state
+
+    @contextmanager
+    def prefolded(self, session: str, state: Any) -> Iterator[None]:
+        """Appends to ``session`` inside this block carry events already folded into ``state``
+        (the object :meth:`live_state` gave): the projection then only tracks and checkpoints
+        them. Had the projection dropped that object meanwhile, it folds as usual."""
+        self._prefolded[session] = state
+        try:
+            yield
+        finally:
+            self._prefolded.pop(session, None)
+
+    def forget(self, session: str) -> None:
+        """Drop the in-memory state of ``session``; the next use reloads it from the store."""
+        self._live.pop(session, None)
 
     # ---- the read path -------------------------------------------------------------------
 

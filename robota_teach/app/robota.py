@@ -1,9 +1,10 @@
-"""Robota application functions: re-derive the doll from the store, act, append once.
+"""Robota application functions: open the session, act, append once.
 
-Every function rebuilds the session's world from its stored events (``RobotaWorld.replay``,
-which also checks the stream re-simulates to itself), applies the command's acts, and appends
-all new events in one ``store.append(expected_version=...)`` after everything succeeded, so a
-bad input never changes the database.
+Every teaching function opens the session's live teaching session (``app.live``: the doll
+resumed from its latest world checkpoint and the acts after it re-applied, checking they
+regenerate to themselves), does its act, which appends all new events in one
+``store.append(expected_version=...)`` after everything succeeded, so a bad input never changes
+the database, and returns the act's result as a dict.
 """
 
 from __future__ import annotations
@@ -15,24 +16,14 @@ from typing import Any
 
 import numpy as np
 
+from robota_teach.app.live_robota import RobotaLive
+from robota_teach.app.live_session import create_session
 from robota_teach.core.errors import NotFoundError, ValidationError
-from robota_teach.core.events import DomainEvent, NewEvent
+from robota_teach.core.events import NewEvent
 from robota_teach.core.robota import network, units
 from robota_teach.core.robota.evaluation import evaluate as evaluate_goals
 from robota_teach.core.robota.evaluation import goals
-from robota_teach.core.robota.events import (
-    ActuatorChanged,
-    ConnectionsErased,
-    DemonstratorMoved,
-    DollTilted,
-    KeyPressed,
-    KnowledgeLoaded,
-    SensorChanged,
-    SoundPlayed,
-    SoundRecorded,
-    SwitchTouched,
-    TicksWaited,
-)
+from robota_teach.core.robota.events import SoundPlayed, TicksWaited
 from robota_teach.core.robota.lesson_format import parse_lesson
 from robota_teach.core.session import SessionStarted
 from robota_teach.core.trajectory import RetrievalRecorded
@@ -43,7 +34,6 @@ from robota_teach.storage.store import EventStore, SessionInfo
 
 Progress = Callable[[str, int, int], None]
 RUN_TICKS = 400  # a run lasts 20 s of robot time: the longest taught sequence takes ~12 s
-MAX_WAIT = 10_000_000
 
 
 # ---- sessions ------------------------------------------------------------------------------
@@ -60,91 +50,44 @@ def new_session(store: EventStore, name: str, seed: int, keys: int = 8) -> Sessi
     return store.create_session(name, "robota", seed, settings=settings_for(keys))
 
 
-class _Session:
-    """A session's replayed world, and the version its new events must follow."""
-
-    def __init__(self, store: EventStore, name: str) -> None:
-        info = store.get_session(name)
-        if info.robot != "robota":
-            raise ValidationError(
-                f"session {name!r} is a {info.robot} session; this command needs a robota session"
-            )
-        if info.kind == "run":
-            raise ValidationError(f"session {name!r} is a recorded run of {info.parent!r}; "
-                                  "use the teaching session")
-        stream = store.read_stream(name)
-        self.store, self.info, self.stream = store, info, stream
-        self.version = len(stream)
-        self.world = RobotaWorld.replay(stream)
-
-    def commit(self) -> int:
-        new = self.world.log[self.version:]
-        self.store.append(self.info.name, new, expected_version=self.version)
-        return len(new)
-
-
-def _act(store: EventStore, name: str, event: DomainEvent) -> dict[str, Any]:
-    session = _Session(store, name)
-    return _report(session, session.world.act(event))
-
-
-def _report(session: _Session, tick: int) -> dict[str, Any]:
-    new = session.world.log[session.version:]
-    count = session.commit()
-    return {
-        "session": session.info.name, "tick": tick, "clock": session.world.clock,
-        "events": count,
-        "sensors": [_bit(e.event) for e in new if isinstance(e.event, SensorChanged)],
-        "actuators": [_bit(e.event) for e in new if isinstance(e.event, ActuatorChanged)],
-        "sounds": [_sound(e.event) for e in new if isinstance(e.event, SoundPlayed)],
-    }
-
-
-def _bit(ev: SensorChanged | ActuatorChanged) -> dict[str, Any]:
-    return {"tick": ev.tick, "unit": ev.unit, "value": ev.value}
-
-
-def _sound(ev: SoundPlayed) -> dict[str, Any]:
-    return {"tick": ev.tick, "key": ev.key, "text": ev.text}
-
-
-def _keys(store: EventStore, name: str) -> int:
-    return int(store.get_session(name).settings.get("keys", units.DEFAULT_KEYS))
+def open_live(store: EventStore, name: str) -> RobotaLive:
+    """The session's live teaching session (resumed from its latest world checkpoint)."""
+    info = store.get_session(name)
+    if info.robot != "robota":
+        raise ValidationError(
+            f"session {name!r} is a {info.robot} session; this command needs a robota session"
+        )
+    if info.kind == "run":
+        raise ValidationError(f"session {name!r} is a recorded run of {info.parent!r}; "
+                              "use the teaching session")
+    return RobotaLive(store, info)
 
 
 # ---- teaching verbs ------------------------------------------------------------------------
 
 def press(store: EventStore, name: str, key: str | int) -> dict[str, Any]:
-    return _act(store, name, KeyPressed(units.check_key(key, _keys(store, name))))
+    return open_live(store, name).press(key).to_dict()
 
 
 def touch(store: EventStore, name: str, switch: str) -> dict[str, Any]:
-    return _act(store, name, SwitchTouched(units.check_switch(switch)))
+    return open_live(store, name).touch(switch).to_dict()
 
 
 def show(store: EventStore, name: str, move: str) -> dict[str, Any]:
-    return _act(store, name, DemonstratorMoved(units.check_move(move)))
+    return open_live(store, name).show(move).to_dict()
 
 
 def tilt(store: EventStore, name: str, posture: str | None = None) -> dict[str, Any]:
     """Turn the doll to ``posture`` (default: the other one than now)."""
-    session = _Session(store, name)
-    current = session.world.body.posture
-    target = units.check_posture(posture) if posture else (
-        "horizontal" if current == "vertical" else "vertical")
-    return _report(session, session.world.act(DollTilted(target)))
+    return open_live(store, name).tilt(posture).to_dict()
 
 
 def record(store: EventStore, name: str, key: str | int, text: str) -> dict[str, Any]:
-    if not text.strip():
-        raise ValidationError("a sound slot needs some text to stand for the recording")
-    return _act(store, name, SoundRecorded(units.check_key(key, _keys(store, name)), text))
+    return open_live(store, name).record(key, text).to_dict()
 
 
 def wait(store: EventStore, name: str, ticks: int) -> dict[str, Any]:
-    if isinstance(ticks, bool) or not isinstance(ticks, int) or not 1 <= ticks <= MAX_WAIT:
-        raise ValidationError(f"ticks must be a whole number from 1 to {MAX_WAIT}, got {ticks!r}")
-    return _act(store, name, TicksWaited(ticks))
+    return open_live(store, name).wait(ticks).to_dict()
 
 
 # ---- lessons -------------------------------------------------------------------------------
@@ -164,27 +107,25 @@ def run_lesson(
         use_seed = lesson.seed if seed is None else seed
         settings = settings_for(lesson.keys, lesson.drama)
         world = RobotaWorld(SessionStarted(name, "robota", use_seed, settings=settings))
-        version, rng = 1, np.random.default_rng(use_seed)
+        effort = teach(world, lesson, np.random.default_rng(use_seed), progress)
+        create_session(store, world.started, world.log[1:], world.to_state)
+        count = len(world.log)
+        timed = [(e.event, e.tick) for e in world.log]
     else:
-        current = _Session(store, name)
-        if current.world.keys != lesson.keys:
+        live = open_live(store, name)
+        world = live.world
+        if world.keys != lesson.keys:
             raise ValidationError(f"lesson {lesson.name!r} needs {lesson.keys} keys, session "
-                                  f"{name!r} has {current.world.keys}")
+                                  f"{name!r} has {world.keys}")
         use_seed = existing.seed if seed is None else seed
-        world, version = current.world, current.version
-        rng = np.random.default_rng([use_seed, version])
-    effort = teach(world, lesson, rng, progress)
-    new = world.log[version:]
-    if existing is None:
-        store.create_session(name, "robota", use_seed, settings=world.started.settings,
-                             first_events=new)
-    else:
-        store.append(name, new, expected_version=version)
-    timed = [(e.event, e.tick) for e in world.log]
+        rng = np.random.default_rng([use_seed, live.version])
+        effort, stored = live.teach_with(lambda doll: teach(doll, lesson, rng, progress))
+        count = len(stored)
+        timed = [(e.event, e.tick) for e in store.read_stream(name)]
     result = evaluate_goals(world.net, world.keys, goals(timed, _memory(world)))
     return {
         "session": name, "lesson": lesson.name, "robot": "robota", "seed": use_seed,
-        "effort": effort, "events": len(new) + (1 if existing is None else 0),
+        "effort": effort, "events": count,
         "trials": result["trials"], "successes": result["successes"],
         "success_rate": result["success_rate"],
         "max_delay_error_ticks": result["max_delay_error_ticks"],
@@ -199,6 +140,10 @@ def _find(store: EventStore, name: str) -> SessionInfo | None:
     if info.robot != "robota":
         raise ValidationError(f"session {name!r} is a {info.robot} session, not robota")
     return info
+
+
+def _sound(ev: SoundPlayed) -> dict[str, Any]:
+    return {"tick": ev.tick, "key": ev.key, "text": ev.text}
 
 
 def learned_network(store: EventStore, session: str) -> Any:
@@ -216,7 +161,7 @@ def _memory(world: RobotaWorld) -> int:
 
 def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dict[str, Any]:
     """Present ``trigger`` to the trained doll (learning off) and record what it does."""
-    current = _Session(store, session)
+    current = open_live(store, session)
     world = current.world
     trigger_units = units.trigger_units(trigger, world.keys)
     runs = [s for s in store.list_sessions(kind="run") if s.parent == session]
@@ -243,7 +188,7 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
     if plot is not None:
         from robota_teach.sim.robota.plots import plot_run
 
-        plot_run(plot, trigger, current.stream, trigger_units, retrieved,
+        plot_run(plot, trigger, store.read_stream(session), trigger_units, retrieved,
                  _memory(world))
         result["plot"] = str(plot)
     return result
@@ -266,9 +211,8 @@ def run_events(performer: RobotaWorld) -> list[NewEvent]:
 
 
 def evaluate(store: EventStore, session: str) -> dict[str, Any]:
-    current = _Session(store, session)
-    world = current.world
-    timed = [(s.event, s.tick) for s in current.stream]
+    world = open_live(store, session).world
+    timed = [(s.event, s.tick) for s in store.read_stream(session)]
     result = evaluate_goals(learned_network(store, session), world.keys,
                             goals(timed, _memory(world)))
     return {"session": session, **result}
@@ -286,13 +230,12 @@ def drama_show(store: EventStore, session: str, limit: int = 20,
 
 def drama_erase(store: EventStore, session: str, modality_a: str, modality_b: str
                 ) -> dict[str, Any]:
-    event = ConnectionsErased(units.check_modality(modality_a), units.check_modality(modality_b))
-    return _act(store, session, event)
+    return open_live(store, session).erase(modality_a, modality_b).to_dict()
 
 
 def drama_export(store: EventStore, session: str, path: Path) -> dict[str, Any]:
     """Write the network as its memory projection has it (retracted events left out)."""
-    _Session(store, session)  # a robota teaching session that replays
+    open_live(store, session)  # a robota teaching session
     knowledge = network.export(learned_network(store, session))
     text = json.dumps(knowledge, sort_keys=True, indent=1)
     try:
@@ -310,4 +253,4 @@ def drama_load(store: EventStore, session: str, path: Path) -> dict[str, Any]:
         raise ValidationError(f"cannot read DRAMA knowledge from {path}: {exc}") from None
     if not isinstance(data, dict):
         raise ValidationError(f"{path}: DRAMA knowledge must be a JSON object")
-    return _act(store, session, KnowledgeLoaded(Path(path).name, data))
+    return open_live(store, session).load_knowledge(Path(path).name, data).to_dict()

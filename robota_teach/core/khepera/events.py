@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from robota_teach.core.events import DomainEvent, event_type
+from robota_teach.core.events import DomainEvent, event_type, upcaster
 
 LEVELS = ("sequence", "task", "behaviour")
 
@@ -99,13 +99,14 @@ class ScaffoldChanged(DomainEvent):
     details: dict[str, Any] = field(default_factory=dict)
 
 
-@event_type("CompetenceExecuted", version=1)
+@event_type("CompetenceExecuted", version=2)
 @dataclass(frozen=True)
 class CompetenceExecuted(DomainEvent):
     """Intermediate mode: a primitive or competence was run to put the robot in place.
 
     Not a training record. ``executed`` lists the primitives run; ``capped`` is true when a task
-    hit its step cap before reaching its goal.
+    hit its step cap before reaching its goal; ``stopped`` when the teacher stopped the
+    execution after the primitives in ``executed`` (schema version 2).
     """
 
     action: str
@@ -113,6 +114,13 @@ class CompetenceExecuted(DomainEvent):
     state: tuple[float, ...]
     executed: tuple[str, ...] = ()
     capped: bool = False
+    stopped: bool = False
+
+
+@upcaster("CompetenceExecuted", from_version=1)
+def _execution_not_stopped(payload: dict[str, Any]) -> dict[str, Any]:
+    """Version 1 had no stop: every recorded execution ran to its end."""
+    return {**payload, "stopped": False}
 
 
 @event_type("RunStepped", version=1)

@@ -7,6 +7,7 @@ pixels integrate coverage. Noise comes from the simulator's pre-drawn normals (s
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -39,6 +40,15 @@ class CameraFrame:
         self._block = block
         self._at = at
         self._bytes: bytes | None = None
+
+    def to_state(self) -> dict[str, Any]:
+        """The frame without its noise block: ``from_state`` rebuilds it on the same block."""
+        return {"base": self._base, "barred": self._barred, "at": self._at}
+
+    @classmethod
+    def from_state(cls, data: dict[str, Any], noise: list[float], block: np.ndarray
+                   ) -> CameraFrame:
+        return cls(data["base"], noise, block, int(data["at"]), data["barred"])
 
     def pixel_bytes(self) -> bytes:
         """The 64 pixels as bytes (one grey level each)."""

@@ -3,12 +3,14 @@
 ``reset(seed)`` creates the one numpy Generator every bit of noise comes from; ``step`` runs a
 Table 2 primitive and returns the Table 1 state vector, computed from the simulated sensors.
 The ground truth (pose, objects, containers) is public for teachers and success checks; the
-scaffolding methods (in :mod:`.scaffold`) let a teacher change the world between steps.
+scaffolding methods (in :mod:`.scaffold`) let a teacher change the world between steps, and
+``to_state`` / ``from_state`` (in :mod:`.state`) write and restore a checkpoint of all of it.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -19,6 +21,7 @@ from robota_teach.sim.khepera.camera import CameraFrame, camera
 from robota_teach.sim.khepera.perception import PRIMITIVES, state_features
 from robota_teach.sim.khepera.scaffold import ScaffoldMixin
 from robota_teach.sim.khepera.sensors import ambient, ir_proximity
+from robota_teach.sim.khepera.state import CheckpointMixin
 from robota_teach.sim.khepera.world import WorldSpec
 
 _NOISE_BLOCK = 1 << 14
@@ -27,7 +30,7 @@ _MOTIONS = ("forward", "backward", "turn_right", "turn_left")
 _VALID = frozenset(PRIMITIVES)
 
 
-class KheperaSim(ScaffoldMixin):
+class KheperaSim(ScaffoldMixin, CheckpointMixin):
     """One robot in one world. Call ``reset(seed)`` before anything else."""
 
     def __init__(self, spec: WorldSpec, tick_s: float = 0.05) -> None:
@@ -36,10 +39,22 @@ class KheperaSim(ScaffoldMixin):
         self.tick_s = tick_s
         self._initial = spec
         self._rng: np.random.Generator | None = None
+        self._block_state: dict[str, Any] = {}  # the generator's state when _block was drawn
         self._block = np.zeros(0)
         self._noise: list[float] = []
         self._ni = 0
         self._load(spec)
+
+    @classmethod
+    def from_state(cls, spec: WorldSpec, data: Mapping[str, Any]) -> KheperaSim:
+        """The simulator a ``to_state()`` dict describes, in the session's initial ``spec``: it
+        continues exactly as the original would have. ValidationError if ``data`` is not one."""
+        try:
+            sim = cls(spec, data["tick_s"])
+            sim._restore(data)
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+            raise ValidationError(f"not a Khepera simulator checkpoint: {exc!r}") from None
+        return sim
 
     # --- Gymnasium-style API ---------------------------------------------------------------
     def reset(self, seed: int | None = None) -> tuple[np.ndarray, dict[str, Any]]:
@@ -271,6 +286,7 @@ class KheperaSim(ScaffoldMixin):
     def _new_noise_block(self) -> None:
         """Draw the next block of standard normals (numpy array plus a list for scalar use)."""
         assert self._rng is not None
+        self._block_state = dict(self._rng.bit_generator.state)
         self._block = self._rng.standard_normal(_NOISE_BLOCK)
         self._noise = self._block.tolist()
         self._ni = 0

@@ -7,16 +7,23 @@ loudspeaker -> ``ActuatorChanged`` / ``SoundPlayed`` events. Every act takes one
 demonstrator does one thing a tick); network edits and lesson bookkeeping take none.
 
 ``replay`` rebuilds a world from a stored stream by re-applying its acts and checks that the
-regenerated events equal the stored ones, so a command always starts from the true state.
+regenerated events equal the stored ones. ``to_state`` / ``resume`` write and restore a
+checkpoint of the whole world (body, detectors, network, clock, events not yet due), so a command
+can start from the latest checkpoint and re-apply only the acts after it.
+
+``log`` holds the events this world object recorded: from ``SessionStarted`` for a new world,
+from the checkpoint on for a resumed one.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from robota_teach.core.errors import RobotaTeachError
-from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
+from robota_teach.core.drama import Drama
+from robota_teach.core.errors import RobotaTeachError, ValidationError
+from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
 from robota_teach.core.retraction import EventsRetracted, RetractionRestored
 from robota_teach.core.robota import fold, network
 from robota_teach.core.robota.events import (
@@ -46,6 +53,9 @@ EDITS = (ConnectionsErased, KnowledgeLoaded)
 BOOKKEEPING = (ItemDemonstrated, RetrievalChecked, LessonCompleted)
 MEMORY_EDITS = (EventsRetracted, RetractionRestored)  # about the memory, not the doll
 DERIVED = (SensorChanged, ActuatorChanged, SoundPlayed)
+
+
+STATE_FORMAT = 1
 
 
 class ReplayMismatchError(RobotaTeachError):
@@ -87,6 +97,26 @@ class RobotaWorld:
         if regenerated != recorded:
             raise ReplayMismatchError(
                 f"session {world.started.name!r} does not replay to its stored events"
+            )
+        return world
+
+    @classmethod
+    def resume(cls, started: SessionStarted, state: Mapping[str, Any],
+               tail: Sequence[StoredEvent]) -> RobotaWorld:
+        """The world a ``to_state()`` checkpoint describes, with the acts of ``tail`` (the stored
+        events after the checkpoint) re-applied; they must regenerate to themselves."""
+        world = cls(started)
+        try:
+            world._restore(state)
+        except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+            raise ValidationError(f"not a Robota world checkpoint: {exc!r}") from None
+        for stored in tail:
+            if not isinstance(stored.event, DERIVED):
+                world.act(stored.event, stored.tick)
+        if [(e.event, e.tick) for e in world.log] != [(s.event, s.tick) for s in tail]:
+            raise ReplayMismatchError(
+                f"session {started.name!r} does not replay to its stored events from the "
+                "checkpoint on"
             )
         return world
 
@@ -186,6 +216,50 @@ class RobotaWorld:
     def _emit(self, tick: int, event: DomainEvent) -> None:
         self._seq += 1
         self._pending.append((tick, self._seq, event))
+
+    # ---- checkpoints -----------------------------------------------------------------------
+
+    def to_state(self) -> dict[str, Any]:
+        """Everything resuming needs, as JSON data (the settings come from ``started``)."""
+        driver = self.fold.driver
+        assert driver is not None
+        return {
+            "format": STATE_FORMAT,
+            "clock": self.clock,
+            "seq": self._seq,
+            "body": {"posture": self.body.posture, "off_at": sorted(self.body.off_at.items()),
+                     "slots": sorted(self.body.slots.items()),
+                     "speaker_free_at": self.body.speaker_free_at},
+            "bits": sorted(self.detectors.bits.items()),
+            "network": driver.net.to_state(),
+            "network_clock": driver.clock,
+            "learn": driver.learn,
+            "recall": driver.recall,
+            "pending_tick": self.fold.pending_tick,
+            "pending_inputs": list(self.fold.pending),
+            "pending": [[tick, seq, e.event_type, e.schema_version, encode(e)]
+                        for tick, seq, e in self._pending],
+        }
+
+    def _restore(self, data: Mapping[str, Any]) -> None:
+        if data.get("format") != STATE_FORMAT:
+            raise ValueError(f"format {data.get('format')!r}, expected {STATE_FORMAT}")
+        self.log = []
+        self.clock, self._seq = int(data["clock"]), int(data["seq"])
+        body = data["body"]
+        self.body = Body(str(body["posture"]), {str(u): int(t) for u, t in body["off_at"]},
+                         {int(k): str(v) for k, v in body["slots"]},
+                         int(body["speaker_free_at"]))
+        self.detectors = EventDetectors({str(u): int(v) for u, v in data["bits"]})
+        driver = self.fold.driver
+        assert driver is not None
+        driver.net = Drama.from_state(data["network"])
+        driver.clock = int(data["network_clock"])
+        driver.learn, driver.recall = bool(data["learn"]), bool(data["recall"])
+        self.fold.pending_tick = int(data["pending_tick"])
+        self.fold.pending = [str(u) for u in data["pending_inputs"]]
+        self._pending = [(int(t), int(n), decode(str(name), int(version), str(text)))
+                         for t, n, name, version, text in data["pending"]]
 
     # ---- reading ---------------------------------------------------------------------------
 
