@@ -229,7 +229,7 @@ def test_a_retraction_through_the_live_session_changes_what_the_robot_does(
     live.learn_start("behaviour", "Go")
     episode = live.mould("turn_left", 8)
     live.learn_stop()
-    first, last = episode.stored[0].position, store.head_position()
+    first, last = episode.stored[0].version, live.version
     before = live.execute("Go", watch=lambda s: s.index < 6)
     assert "turn_left" in {s.primitive for s in before.steps}
     live.append_bookkeeping([EventsRetracted(first, last, "wrong turns")])

@@ -15,7 +15,6 @@ from typing import Any, TypeVar
 
 from robota_teach.app.khepera_memory import KheperaMemory
 from robota_teach.app.khepera_world import (
-    ReplayDivergedError,
     TeachingSession,
     World,
     replay_world,
@@ -31,6 +30,7 @@ from robota_teach.app.live_report import (
     warnings_for,
 )
 from robota_teach.app.live_session import LiveSession
+from robota_teach.app.world_checkpoints import WorldCheckpoint
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.khepera.competences import STATE_FEATURES
@@ -223,31 +223,20 @@ class KheperaLive(LiveSession):
     # ---- LiveSession -------------------------------------------------------------------------
 
     def _load(self) -> None:
-        first = self.store.read_stream(self.name, until_version=1)
-        started = started_event(first)
+        started = started_event(self.store.read_stream(self.name, until_version=1))
         spec = WorldSpec.from_dict(dict(started.settings)["world"])
-        world, last = None, first[0]
-        resume = self._resume_point()
-        if resume is not None:
-            checkpoint, tail = resume
-            try:
-                world = World.restored(spec, checkpoint.world)
-                replay_world(world, self.name, tail)
-            except (ValidationError, ReplayDivergedError) as exc:
-                self.notes.append(f"world checkpoint at position {checkpoint.position} does not "
-                                  f"resume ({exc}); replayed the session from its start")
-                world = None
-            else:
-                self.version = tail[-1].version if tail else checkpoint.version
-                self._since_checkpoint = len(tail)
-                last_position = tail[-1].position if tail else checkpoint.position
-        if world is None:
-            stream = self.store.read_stream(self.name)
+
+        def restore(checkpoint: WorldCheckpoint, tail: list[StoredEvent]) -> World:
+            world = World.restored(spec, checkpoint.world)
+            replay_world(world, self.name, tail)
+            return world
+
+        def from_start(stream: list[StoredEvent]) -> World:
             world = World(spec, started.seed)
             replay_world(world, self.name, stream[1:])
-            last = stream[-1]
-            self.version = self._since_checkpoint = last.version
-            last_position = last.position
+            return world
+
+        world, last_position = self._resume(restore, from_start)
         self.memory = self.projections.live_state(self.name, last_position)
         self.teaching = TeachingSession.resume(started, world, self.memory.hierarchy,
                                                self.version)

@@ -112,24 +112,9 @@ class RobotaLive(LiveSession):
         started = first[0].event if first else None
         if not isinstance(started, SessionStarted):
             raise ValidationError(f"session {self.name!r} does not start with SessionStarted")
-        world = None
-        resume = self._resume_point()
-        if resume is not None:
-            checkpoint, tail = resume
-            try:
-                world = RobotaWorld.resume(started, checkpoint.world, tail)
-            except (ValidationError, ReplayMismatchError) as exc:
-                self.notes.append(f"world checkpoint at position {checkpoint.position} does not "
-                                  f"resume ({exc}); replayed the session from its start")
-                world = None
-            else:
-                self.version = tail[-1].version if tail else checkpoint.version
-                self._since_checkpoint = len(tail)
-        if world is None:
-            stream = self.store.read_stream(self.name)
-            world = RobotaWorld.replay(stream)
-            self.version = self._since_checkpoint = len(stream)
-        self.world = world
+        self.world, _ = self._resume(
+            lambda checkpoint, tail: RobotaWorld.resume(started, checkpoint.world, tail),
+            RobotaWorld.replay)
 
     def _catch_up(self, events: list[StoredEvent]) -> None:
         mark = len(self.world.log)

@@ -9,16 +9,18 @@ memory state its acts fold into themselves, or None when the projection folds th
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, TypeVar
 
 from robota_teach.app import world_checkpoints as checkpoints
 from robota_teach.app.database import projections_of
 from robota_teach.app.projections import MemoryProjections
-from robota_teach.core.errors import ValidationError
+from robota_teach.core.errors import RobotaTeachError, ValidationError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
 from robota_teach.core.retraction import BOOKKEEPING
 from robota_teach.core.session import SessionStarted
 from robota_teach.storage.store import EventStore, SessionInfo
+
+W = TypeVar("W")
 
 
 class LiveSession:
@@ -60,13 +62,32 @@ class LiveSession:
         self._load()
         self._stale = False
 
-    def _resume_point(self) -> tuple[checkpoints.WorldCheckpoint, list[StoredEvent]] | None:
-        """The latest sound world checkpoint and the events after it; None to start afresh."""
+    def _resume(self, restore: Callable[[checkpoints.WorldCheckpoint, list[StoredEvent]], W],
+                from_start: Callable[[list[StoredEvent]], W]) -> tuple[W, int]:
+        """The world rebuilt by ``restore(checkpoint, events after it)`` from the latest sound
+        world checkpoint, else by ``from_start(stream)``; and the position of the session's
+        last event. Sets ``version`` and how many events came since the checkpoint."""
         try:
-            return checkpoints.latest(self.store, self.name)
+            found = checkpoints.latest(self.store, self.name)
         except checkpoints.CheckpointError as exc:
             self.notes.append(f"{exc}; replayed the session from its start")
-            return None
+            found = None
+        if found is not None:
+            checkpoint, tail = found
+            try:
+                world = restore(checkpoint, tail)
+            except RobotaTeachError as exc:
+                self.notes.append(f"world checkpoint at position {checkpoint.position} does not "
+                                  f"resume ({exc}); replayed the session from its start")
+            else:
+                last = tail[-1] if tail else None
+                self.version = last.version if last else checkpoint.version
+                self._since_checkpoint = len(tail)
+                return world, last.position if last else checkpoint.position
+        stream = self.store.read_stream(self.name)
+        world = from_start(stream)
+        self.version = self._since_checkpoint = stream[-1].version
+        return world, stream[-1].position
 
     def sync(self) -> list[StoredEvent]:
         """Catch up with events appended to the session by others (e.g. ``undo``); returns them."""
