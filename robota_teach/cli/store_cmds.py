@@ -21,7 +21,7 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
 from robota_teach.storage.database import describe
 from robota_teach.storage.schema import SCHEMA_VERSION
-from robota_teach.storage.transfer import export_lines, import_lines
+from robota_teach.storage.transfer import import_lines
 
 sessions_app = new_typer("List and inspect teaching sessions and recorded runs.")
 events_app = new_typer("Read the event log.")
@@ -114,23 +114,39 @@ def events_list(
 
 def export(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="Session to export.")],
-    output: Annotated[Path, typer.Option("-o", "--output", help="JSON Lines file to write.")],
+    session: Annotated[str, typer.Argument(help="Session to export (teaching or run).")],
+    output: Annotated[Path, typer.Option(
+        "-o", "--output", help="File to write (a directory for lerobot).")],
+    fmt: Annotated[str, typer.Option(
+        "--format", help="jsonl (for import), parquet, csv, mcap or lerobot.")] = "jsonl",
     include_retracted: IncludeRetractedFlag = False,
+    as_json: JsonFlag = False,
 ) -> None:
-    """Export a session's events to a JSON Lines file (a header line, then one event a line).
+    """Export a session: JSON Lines for `import`, or step rows for other tools.
 
-    Retracted events (dropped episodes, undone acts) are left out unless --include-retracted
-    is given; only a file with every event can be imported again.
-
-    Example: robota-teach export k1 -o k1.jsonl --include-retracted
+    parquet and csv: one row per step with named columns; mcap: JSON messages for Foxglove;
+    lerobot: a LeRobot v2.1 dataset of the moulding episodes. parquet, mcap and lerobot need
+    `pip install 'robota-teach[export]'`. Retracted events (dropped episodes, undone acts)
+    are left out unless --include-retracted is given; only a jsonl file with every event can be
+    imported again. Example:
+    robota-teach export scared-of-light --format parquet -o steps.parquet
     """
+    from robota_teach.app.export import export_session
+
     store = get_store(ctx, create=False)
-    lines = list(export_lines(store, session, include_retracted))
-    output.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
-    left_out = json.loads(lines[0]).get("left_out", 0)
-    note = f" ({left_out} retracted left out)" if left_out else ""
-    console.print(f"Exported {len(lines) - 1} events of {session!r} to {output}{note}.")
+    result = export_session(store, session, fmt, output, include_retracted)
+    if as_json:
+        print_json(result)
+        return
+    if fmt == "jsonl":
+        left_out = result.get("left_out", 0)
+        note = f" ({left_out} retracted left out)" if left_out else ""
+        console.print(f"Exported {result['events']} events of {session!r} to {output}{note}.")
+    elif fmt == "lerobot":
+        console.print(f"Exported {result['episodes']} episodes ({result['frames']} frames) of "
+                      f"{session!r} to {output}.")
+    else:
+        console.print(f"Exported {result['rows']} rows of {session!r} to {output} ({fmt}).")
 
 
 def import_(

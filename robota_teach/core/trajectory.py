@@ -42,6 +42,11 @@ class TrajectoryRecorded(DomainEvent):
     ticks: tuple[int, ...]
     collided: tuple[bool, ...]
 
+    def to_payload(self) -> dict[str, Any]:
+        """The columns as they are: tuples of plain numbers and strings are JSON arrays
+        already, and skipping the generic conversion keeps ``evaluate --keep`` cheap."""
+        return dict(self.__dict__)
+
 
 @event_type("TrajectoryEnded", version=1)
 @dataclass(frozen=True)

@@ -319,6 +319,25 @@ class EventStore:
             while rows := result.fetchmany(2000):
                 yield from (tuple(row) for row in rows)
 
+    def iter_stream_raw(self, stream: str) -> Iterator[tuple[int, int, str, int, str, int, str]]:
+        """The stream's rows undecoded, in version order, streamed in batches (exports of long
+        sessions never hold them all): (position, version, type, schema version, payload,
+        tick, recorded_at)."""
+        sql = (f"SELECT position, version, event_type, schema_version, payload, tick, "
+               f"recorded_at FROM {schema.events.name} WHERE stream = {{mark}} ORDER BY version")
+        with self.engine.connect() as conn:
+            if conn.dialect.name == "sqlite":  # the driver's own cursor: plain tuples, fast
+                cursor = conn.connection.cursor()
+                cursor.execute(sql.format(mark="?"), (stream,))
+                while rows := cursor.fetchmany(2000):
+                    yield from rows
+                cursor.close()
+                return
+            result = conn.execution_options(stream_results=True).exec_driver_sql(
+                sql.format(mark="%s"), (stream,))
+            while rows := result.fetchmany(2000):
+                yield from (tuple(row) for row in rows)
+
     def read_raw(self, stream: str) -> list[RawEvent]:
         """The stream's rows as stored (payload text undecoded), in version order."""
         cols = schema.events.c

@@ -12,8 +12,8 @@ from collections.abc import Iterable, Iterator
 from typing import Any
 
 from robota_teach.core.errors import InvalidEventError, ValidationError
-from robota_teach.core.events import canonical_json, decode
-from robota_teach.core.retraction import BOOKKEEPING_TYPES, check_stream, effective_events
+from robota_teach.core.events import StoredEvent, canonical_json, decode
+from robota_teach.core.retraction import BOOKKEEPING_TYPES, Retractions, check_stream
 from robota_teach.core.session import ROBOT_KINDS, SessionStarted
 from robota_teach.storage.store import EventStore, RawEvent, SessionInfo
 
@@ -24,28 +24,46 @@ EVENT_KEYS = {"version", "type", "schema_version", "payload", "tick", "recorded_
 
 def export_lines(store: EventStore, session: str, include_retracted: bool = True
                  ) -> Iterator[str]:
-    """The lines (without newlines) of a session's export file.
+    """The lines (without newlines) of a session's export file, streamed from the store.
 
     With ``include_retracted`` (a copy to import elsewhere) every event, as stored. Without, the
     events the memory is folded from: retracted events and the retractions themselves are left
     out, their count is in the header (``left_out``), and ``import`` refuses the file, since a
-    session cannot go on from a log with holes in it.
+    session cannot go on from a log with holes in it. (Two streaming passes: one counts.)
     """
     info = store.get_session(session)
-    raws = store.read_raw(session)
+    total = store.stream_version(session)
     header: dict[str, Any] = {"format": FORMAT_NAME, "format_version": FORMAT_VERSION,
                               "session": info.to_dict()}
-    if not include_retracted:
-        kept = {e.version for e in effective_events(store.read_stream(session))}
-        if len(kept) < len(raws):
-            header["left_out"] = len(raws) - len(kept)
-            raws = [raw for raw in raws if raw.version in kept]
-    yield canonical_json({**header, "events": len(raws)})
-    for raw in raws:
+    retractions = None if include_retracted else retractions_of(store, session)
+    kept = total
+    if retractions is not None:
+        kept = sum(1 for row in store.iter_stream_raw(session) if _kept(retractions, row))
+        if kept < total:
+            header["left_out"] = total - kept
+    yield canonical_json({**header, "events": kept})
+    for row in store.iter_stream_raw(session):
+        if retractions is not None and not _kept(retractions, row):
+            continue
+        _, version, etype, schema_version, payload, tick, at = row
         yield canonical_json(
-            {"version": raw.version, "type": raw.event_type, "schema_version": raw.schema_version,
-             "payload": json.loads(raw.payload), "tick": raw.tick, "recorded_at": raw.recorded_at}
+            {"version": version, "type": etype, "schema_version": schema_version,
+             "payload": json.loads(payload), "tick": tick, "recorded_at": at}
         )
+
+
+def retractions_of(store: EventStore, session: str) -> Retractions:
+    """The retractions in force in ``session``, read from its bookkeeping events alone."""
+    marks = [e for name in sorted(BOOKKEEPING_TYPES)
+             for e in store.read_all(stream=session, event_type=name)]
+    return Retractions.of(sorted(marks, key=lambda e: e.position))
+
+
+def _kept(retractions: Retractions, row: tuple[Any, ...]) -> bool:
+    position, version, etype = row[0], row[1], row[2]
+    if etype in BOOKKEEPING_TYPES:
+        return False
+    return not retractions.covers(StoredEvent(position, "", version, etype, 0, 0, "", None))  # type: ignore[arg-type]
 
 
 def import_lines(store: EventStore, lines: Iterable[str], source: str = "file") -> SessionInfo:

@@ -1,0 +1,240 @@
+"""A Khepera teaching session as a LeRobot v2.1 dataset (pyarrow, the ``export`` extra).
+
+Each moulding episode (learn start ... learn stop with at least one step) is an episode; its
+frames are its moulding steps, negative examples and goal marks in order. ``observation.state``
+is the named state vector, ``action`` the chosen action one-hot over the dataset's action names
+(the primitives, then the competences used as actions, then ``@goal``), ``task`` the label of
+the competence being taught. Layout::
+
+    data/chunk-000/episode_000000.parquet ...
+    meta/info.json  meta/episodes.jsonl  meta/tasks.jsonl  meta/episodes_stats.jsonl
+
+Two streaming passes over the session: the first finds the episodes, tasks and action names,
+the second writes each episode's frames in batches, with running statistics.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from robota_teach.app.export.rows import KHEPERA_FEATURES, RowBuilder, records
+from robota_teach.app.export.tables import require_pyarrow
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.competences import GOAL_LABEL, PRIMITIVES
+from robota_teach.storage.store import EventStore, SessionInfo
+from robota_teach.storage.transfer import retractions_of
+
+CODEBASE_VERSION = "v2.1"
+FPS = 20  # one frame per teaching step, at the simulator's tick rate (50 ms)
+CHUNKS_SIZE = 1000
+DATA_PATH = "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet"
+FRAME_KINDS = ("mould", "negative", "goal")
+BATCH = 4096
+
+
+def _frames(store: EventStore, info: SessionInfo, everything: bool, retractions: Any) -> Any:
+    """Batches of the session's frame rows: moulding-episode rows only."""
+    builder = RowBuilder(info)
+    for r in records(store, info.name, everything, retractions):
+        builder.add(r)
+        if builder.rows >= BATCH:
+            yield _keep_frames(builder.take())
+    if builder.rows:
+        yield _keep_frames(builder.take())
+
+
+def _keep_frames(batch: dict[str, list[Any]]) -> dict[str, list[Any]]:
+    keep = [i for i, (kind, ep) in enumerate(zip(batch["kind"], batch["episode"], strict=True))
+            if kind in FRAME_KINDS and ep is not None]
+    return {name: [col[i] for i in keep] for name, col in batch.items()}
+
+
+def _survey(store: EventStore, info: SessionInfo, everything: bool, retractions: Any
+            ) -> tuple[dict[int, tuple[str, int]], list[str]]:
+    """Pass one: session episode -> (task, frames), and the action names."""
+    episodes: dict[int, tuple[str, int]] = {}
+    actions: set[str] = set()
+    for batch in _frames(store, info, everything, retractions):
+        for ep, task, action in zip(batch["episode"], batch["competence"], batch["primitive"],
+                                    strict=True):
+            episodes[ep] = (task, episodes.get(ep, (task, 0))[1] + 1)
+            actions.add(action)
+    names = [p for p in PRIMITIVES]
+    names += sorted(a for a in actions if a not in PRIMITIVES and a != GOAL_LABEL)
+    if GOAL_LABEL in actions:
+        names.append(GOAL_LABEL)
+    return episodes, names
+
+
+class _Stats:
+    """Running min, max, mean, std and count of one feature (LeRobot's per-episode stats)."""
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.total: Any = 0.0
+        self.squares: Any = 0.0
+        self.lo: Any = None
+        self.hi: Any = None
+
+    def add(self, values: np.ndarray) -> None:
+        values = values.reshape(len(values), -1).astype(np.float64)
+        self.n += len(values)
+        self.total = self.total + values.sum(axis=0)
+        self.squares = self.squares + (values ** 2).sum(axis=0)
+        lo, hi = values.min(axis=0), values.max(axis=0)
+        self.lo = lo if self.lo is None else np.minimum(self.lo, lo)
+        self.hi = hi if self.hi is None else np.maximum(self.hi, hi)
+
+    def to_dict(self) -> dict[str, list[float]]:
+        mean = self.total / self.n
+        std = np.sqrt(np.maximum(self.squares / self.n - mean ** 2, 0.0))
+        return {"min": self.lo.tolist(), "max": self.hi.tolist(), "mean": mean.tolist(),
+                "std": std.tolist(), "count": [self.n]}
+
+
+def features(actions: list[str]) -> dict[str, Any]:
+    scalar = {"shape": [1], "names": None}
+    return {
+        "observation.state": {"dtype": "float32", "shape": [len(KHEPERA_FEATURES)],
+                              "names": list(KHEPERA_FEATURES)},
+        "action": {"dtype": "float32", "shape": [len(actions)], "names": actions},
+        "timestamp": {"dtype": "float32", **scalar},
+        "frame_index": {"dtype": "int64", **scalar},
+        "episode_index": {"dtype": "int64", **scalar},
+        "index": {"dtype": "int64", **scalar},
+        "task_index": {"dtype": "int64", **scalar},
+    }
+
+
+class _Writer:
+    """Pass two: each episode's frames into its own Parquet file, with its statistics."""
+
+    def __init__(self, root: Path, episodes: dict[int, tuple[str, int]], actions: list[str]
+                 ) -> None:
+        self.pa = require_pyarrow()
+        self.root = root
+        self.index_of = {ep: n for n, ep in enumerate(sorted(episodes))}
+        self.tasks = sorted({task for task, _ in episodes.values()})
+        self.task_index = {t: n for n, t in enumerate(self.tasks)}
+        self.action_index = {a: n for n, a in enumerate(actions)}
+        pa = self.pa
+        self.schema = pa.schema([
+            ("observation.state", pa.list_(pa.float32(), len(KHEPERA_FEATURES))),
+            ("action", pa.list_(pa.float32(), len(actions))),
+            ("timestamp", pa.float32()), ("frame_index", pa.int64()),
+            ("episode_index", pa.int64()), ("index", pa.int64()), ("task_index", pa.int64())])
+        self.writer: Any = None
+        self.episode: int | None = None
+        self.frame = self.index = 0
+        self.stats: dict[str, _Stats] = {}
+        self.stats_lines: list[str] = []
+
+    def write(self, batch: dict[str, list[Any]]) -> None:
+        start = 0
+        eps = batch["episode"]
+        for i in range(1, len(eps) + 1):
+            if i == len(eps) or eps[i] != eps[start]:
+                self._write_run(batch, start, i)
+                start = i
+
+    def _write_run(self, batch: dict[str, list[Any]], lo: int, hi: int) -> None:
+        if lo == hi:
+            return
+        if batch["episode"][lo] != self.episode:
+            self._close()
+            self._open(batch["episode"][lo])
+        n = hi - lo
+        assert self.episode is not None
+        states = np.array([[batch[f][i] for f in KHEPERA_FEATURES] for i in range(lo, hi)],
+                          dtype=np.float32)
+        actions = np.zeros((n, len(self.action_index)), dtype=np.float32)
+        actions[np.arange(n), [self.action_index[a] for a in batch["primitive"][lo:hi]]] = 1.0
+        frames = np.arange(self.frame, self.frame + n, dtype=np.int64)
+        columns: dict[str, np.ndarray] = {
+            "observation.state": states, "action": actions,
+            "timestamp": (frames / FPS).astype(np.float32), "frame_index": frames,
+            "episode_index": np.full(n, self.index_of[self.episode], dtype=np.int64),
+            "index": np.arange(self.index, self.index + n, dtype=np.int64),
+            "task_index": np.full(n, self.task_index[batch["competence"][lo]], dtype=np.int64)}
+        pa = self.pa
+        arrays = [pa.FixedSizeListArray.from_arrays(pa.array(v.ravel()), v.shape[1])
+                  if v.ndim == 2 else pa.array(v) for v in columns.values()]
+        self.writer.write_batch(pa.RecordBatch.from_arrays(arrays, schema=self.schema))
+        for name, values in columns.items():
+            self.stats.setdefault(name, _Stats()).add(values)
+        self.frame += n
+        self.index += n
+
+    def _open(self, episode: int) -> None:
+        import pyarrow.parquet as pq
+
+        index = self.index_of[episode]
+        path = self.root / DATA_PATH.format(episode_chunk=index // CHUNKS_SIZE,
+                                            episode_index=index)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self.writer = pq.ParquetWriter(str(path), self.schema)
+        self.episode, self.frame, self.stats = episode, 0, {}
+
+    def _close(self) -> None:
+        if self.writer is None or self.episode is None:
+            return
+        self.writer.close()
+        stats = {name: s.to_dict() for name, s in self.stats.items()}
+        self.stats_lines.append(json.dumps({"episode_index": self.index_of[self.episode],
+                                            "stats": stats}, sort_keys=True))
+        self.writer = None
+
+    def finish(self) -> None:
+        self._close()
+
+
+def write_lerobot(store: EventStore, session: str, out: Path, include_retracted: bool
+                  ) -> dict[str, Any]:
+    info = store.get_session(session)
+    if info.robot != "khepera" or info.kind != "teaching":
+        raise ValidationError(f"session {session!r} is a {info.robot} {info.kind} session; "
+                              "a LeRobot dataset is made of a Khepera teaching session's "
+                              "moulding episodes")
+    require_pyarrow()
+    retractions = None if include_retracted else retractions_of(store, session)
+    episodes, actions = _survey(store, info, include_retracted, retractions)
+    if not episodes:
+        raise ValidationError(f"session {session!r} has no moulding episode to export")
+    if out.exists() and (not out.is_dir() or any(out.iterdir())):
+        raise ValidationError(f"{out} exists and is not an empty directory")
+    (out / "meta").mkdir(parents=True, exist_ok=True)
+    writer = _Writer(out, episodes, actions)
+    for batch in _frames(store, info, include_retracted, retractions):
+        writer.write(batch)
+    writer.finish()
+    _write_meta(out, info, episodes, actions, writer)
+    return {"episodes": len(episodes), "frames": writer.index, "tasks": len(writer.tasks)}
+
+
+def _write_meta(out: Path, info: SessionInfo, episodes: dict[int, tuple[str, int]],
+                actions: list[str], writer: _Writer) -> None:
+    total = len(episodes)
+    meta = {
+        "codebase_version": CODEBASE_VERSION, "robot_type": "khepera",
+        "total_episodes": total, "total_frames": writer.index,
+        "total_tasks": len(writer.tasks), "total_videos": 0,
+        "total_chunks": (total - 1) // CHUNKS_SIZE + 1, "chunks_size": CHUNKS_SIZE,
+        "fps": FPS, "splits": {"train": f"0:{total}"}, "data_path": DATA_PATH,
+        "video_path": None, "features": features(actions),
+    }
+    (out / "meta" / "info.json").write_text(json.dumps(meta, indent=4) + "\n", encoding="utf-8")
+    lines = [json.dumps({"episode_index": writer.index_of[ep], "tasks": [task],
+                         "length": length, "session": info.name, "session_episode": ep})
+             for ep, (task, length) in sorted(episodes.items())]
+    _lines(out / "meta" / "episodes.jsonl", lines)
+    _lines(out / "meta" / "tasks.jsonl",
+           [json.dumps({"task_index": n, "task": t}) for n, t in enumerate(writer.tasks)])
+    _lines(out / "meta" / "episodes_stats.jsonl", writer.stats_lines)
+
+
+def _lines(path: Path, lines: list[str]) -> None:
+    path.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
