@@ -9,6 +9,7 @@ import typer
 from robota_teach.cli import (
     console_cmds,
     demo_cmds,
+    episodes_cmds,
     khepera_cmds,
     maintenance_cmds,
     memory_cmds,
@@ -41,5 +42,5 @@ def main(
 
 
 for module in (demo_cmds, teach_cmds, khepera_cmds, robota_cmds, memory_cmds,
-               maintenance_cmds, store_cmds, console_cmds):
+               maintenance_cmds, episodes_cmds, store_cmds, console_cmds):
     module.register(app)

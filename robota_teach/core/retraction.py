@@ -93,8 +93,10 @@ class Retraction:
     undo: bool
     reason: str
 
-    def key(self, stored: StoredEvent) -> int:
-        return stored.position if self.by_position else stored.version
+    def covers(self, stored: StoredEvent) -> bool:
+        """Whether this retraction leaves ``stored`` (an event of its stream) out."""
+        key = stored.position if self.by_position else stored.version
+        return self.first <= key <= self.last
 
 
 class Retractions:
