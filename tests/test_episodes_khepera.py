@@ -153,7 +153,7 @@ def test_re_teaching_after_a_drop_shows_the_rows_leaving_and_arriving(live_store
                                                                       db_path) -> None:
     teach(live_store, "k", EPISODE_1 + EPISODE_2)
     before = live_store.head_position()
-    robot_at = khepera.show(live_store, "k")["state"]
+    robot_at = [khepera.show(live_store, "k")["features"][n] for n in STATE_FEATURES]
     assert cli(db_path, "episodes", "drop", "k", "2").exit_code == 0
     for command in episode("Avoid", ["turn_left", "backward"], goal=False):
         command(live_store, "k")
