@@ -39,13 +39,30 @@ def show(store: EventStore, session: str, at: int | None = None, limit: int = 20
         "strongest": [_connection(c) for c in conns[:limit]],
     }
     if plot is not None:
-        from robota_teach.sim.robota.plots import plot_heatmap
-
-        _tp, cf, _fixed = net.matrices()
-        plot_heatmap(plot, list(net.units), cf,
-                     f"DRAMA confidence factors of {session} at position {position}")
+        draw_network_at(store, session, net, position, plot)
         result["plot"] = str(plot)
     return result
+
+
+def draw_network_at(store: EventStore, session: str, net: Drama, position: int, out: Path
+                    ) -> None:
+    """The network figure: cf beside the delays tp encodes, titled by session and tick."""
+    import numpy as np
+
+    from robota_teach.core.robota.units import TICK_MS
+    from robota_teach.sim.robota.plots import plot_heatmap
+
+    names = list(net.units)
+    index = {u: n for n, u in enumerate(names)}
+    _tp, cf, _fixed = net.matrices()
+    delays = np.zeros_like(cf, dtype=float)
+    for c in net.connections():
+        delays[index[c.src], index[c.dst]] = c.delay * TICK_MS / 1000
+    tick = 0
+    for event in store.read_all(stream=session, until=position):  # streamed: the last tick
+        tick = event.tick
+    plot_heatmap(out, names, cf, f"DRAMA network of {session} at tick {tick} "
+                 f"({tick * TICK_MS / 1000:.1f} s)", delays)
 
 
 def diff_networks(a: Drama, b: Drama, tolerance: float = TOLERANCE) -> dict[str, Any]:

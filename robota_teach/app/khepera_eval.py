@@ -28,7 +28,7 @@ from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.lesson_format import CRITERIA
 from robota_teach.core.khepera.selection import Executor, Trace
 from robota_teach.core.trajectory import Trajectory
-from robota_teach.sim.khepera import Pose, WorldSpec, load_world, plot_run, random_world
+from robota_teach.sim.khepera import Pose, WorldSpec, load_world, random_world
 from robota_teach.storage.store import EventStore, SessionInfo
 
 LIGHT_GAIN_CM = 10.0
@@ -224,7 +224,9 @@ def run_session(store: EventStore, session: str, competence: str | None, world: 
                          settings=record.settings(store.stream_version(session)),
                          first_events=record.events())
     if plot is not None:
-        plot_run(pw.sim.spec, pw.path, str(plot), title=f"{session}: {label} (seed {seed})")
+        from robota_teach.app.runs import plot_run as draw_recorded
+
+        draw_recorded(store, name, plot)  # the figure `plot RUN` draws, byte for byte
     return {"run": name, "session": session, "competence": label, "steps": len(trace.steps),
             "reason": trace.reason, **record.summary(), "plot": str(plot) if plot else None}
 

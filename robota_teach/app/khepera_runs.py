@@ -19,7 +19,8 @@ from robota_teach.core.events import NewEvent, StoredEvent
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.session import SessionStarted
 from robota_teach.core.trajectory import Trajectory
-from robota_teach.sim.khepera import Pose, WorldSpec, plot_run
+from robota_teach.sim.khepera import WorldSpec
+from robota_teach.sim.khepera.plot import plot_trajectory, run_title
 from robota_teach.storage.store import EventStore, SessionInfo
 
 
@@ -89,10 +90,10 @@ def plot(store: EventStore, info: SessionInfo, stream: list[StoredEvent], out: P
     if trajectory.end_pose is None:
         raise ValidationError(f"run {info.name!r} was recorded without its trajectory "
                               "(by an older version); run it again to plot it")
-    spec = WorldSpec.from_dict(trajectory.world)
-    path = [Pose(*p) for p in trajectory.path]
-    title = f"{info.parent}: {info.settings.get('competence')} (seed {info.seed})"
-    plot_run(spec, path, str(out), title=title)
+    start = WorldSpec.from_dict(info.settings["world"])
+    title = run_title(info.name, str(info.settings.get("competence")),
+                      [*trajectory.ticks, trajectory.end_tick])
+    plot_trajectory(start, trajectory, str(out), title)
     return {"run": info.name, "session": info.parent, "steps": len(trajectory),
             "plot": str(out)}
 

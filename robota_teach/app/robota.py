@@ -189,9 +189,15 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
         from robota_teach.sim.robota.plots import plot_run
 
         plot_run(plot, trigger, store.read_stream(session), trigger_units, retrieved,
-                 _memory(world))
+                 _memory(world), run_log=performer.log,
+                 title=run_title(run_name, trigger, session, world.clock))
         result["plot"] = str(plot)
     return result
+
+
+def run_title(run: str, trigger: str, session: str, clock: int) -> str:
+    """A Robota run's figure title: the run, its trigger, and the teaching tick it ran at."""
+    return f"{run}: {trigger} on {session} as taught up to tick {clock}"
 
 
 def perform_run(started: SessionStarted, net: Any, slots: dict[int, str], trigger: str

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Any
 
 from robota_teach.app.drama_memory import network_at
-from robota_teach.app.robota import perform_run, run_events
+from robota_teach.app.robota import perform_run, run_events, run_title
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import NewEvent, StoredEvent
 from robota_teach.core.robota import network, units
@@ -53,7 +53,9 @@ def plot(store: EventStore, info: SessionInfo, stream: list[StoredEvent], out: P
     trigger = str(info.settings["trigger"])
     retrieved = [{"tick": t, "unit": u} for u, t in zip(recorded[-1].units, recorded[-1].ticks,
                                                         strict=True)]
+    assert info.parent is not None
     plot_run(out, trigger, teaching, units.trigger_units(trigger, world.keys), retrieved,
-             network.memory_ticks(world.net))
+             network.memory_ticks(world.net), run_log=stream,
+             title=run_title(info.name, trigger, info.parent, world.clock))
     return {"run": info.name, "session": info.parent, "retrieved": len(retrieved),
             "plot": str(out)}
