@@ -258,7 +258,7 @@ def test_export_and_memory_show_leave_retracted_events_out_unless_asked(
 
 
 def test_the_exporters_helper_reads_only_bookkeeping_and_agrees(live_store, db_path) -> None:
-    from robota_teach.app.maintenance import retractions_of
+    from robota_teach.storage.transfer import retractions_of
 
     two_episodes(live_store)
     second = positions(live_store, "k", "LearningStarted")[1]

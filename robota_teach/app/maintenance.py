@@ -9,9 +9,7 @@ from robota_teach.app.database import projections_of
 from robota_teach.core.errors import NotFoundError
 from robota_teach.core.events import NewEvent
 from robota_teach.core.retraction import (
-    BOOKKEEPING_TYPES,
     RetractionRestored,
-    Retractions,
     retraction_at,
     retraction_for,
     versions_between,
@@ -60,18 +58,6 @@ def restore(store: EventStore, session: str, retraction_position: int) -> dict[s
     restored = NewEvent(RetractionRestored(target.version), events[-1].tick)
     (stored,) = store.append(session, [restored], events[-1].version)
     return {"session": session, "restored": retraction_position, "position": stored.position}
-
-
-def retractions_of(store: EventStore, session: str) -> Retractions:
-    """What is left out of ``session``'s memory now (dropped episodes, undone acts, retracted
-    ranges), read from its retraction and restore events alone.
-
-    For exporters that stream a long session: build this first, then keep an event ``e`` only
-    when ``retractions.kept(e)`` (or ``not retractions.covers(e)`` to keep the bookkeeping).
-    """
-    bookkeeping = [event for name in sorted(BOOKKEEPING_TYPES)
-                   for event in store.read_all(stream=session, event_type=name)]
-    return Retractions.of(sorted(bookkeeping, key=lambda e: e.position))
 
 
 def _teaching(store: EventStore, session: str) -> None:
