@@ -99,6 +99,10 @@ def test_drop_the_second_of_three_equals_teaching_only_1_and_3(live_store, db_pa
     assert matrices(live_store, "d") == matrices(live_store, "only-1-and-3")
     diff = cli(db_path, "drama", "diff", "d", "only-1-and-3")
     assert diff.stdout.strip() == "no difference"
+    exported = [db_path.parent / f"{name}.json" for name in ("d", "only-1-and-3")]
+    for name, path in zip(("d", "only-1-and-3"), exported, strict=True):
+        assert cli(db_path, "drama", "export", name, "-o", str(path)).exit_code == 0
+    assert exported[0].read_text() == exported[1].read_text(), "drama export follows the drop"
     assert [e["retracted"] for e in listed(db_path, "d")] == ["no", "yes", "no"]
     sound(db_path, "d")
     assert cli(db_path, "episodes", "restore", "d", "2").exit_code == 0
