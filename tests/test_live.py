@@ -410,3 +410,34 @@ def test_a_doll_resumed_from_a_checkpoint_gives_the_events_of_the_start(
                 act(second)
             assert rows(store, "d") == expected, f"split at act {split}"
             assert checkpoints.problems(store, "d") == []
+
+
+def test_replay_and_check_compare_each_world_checkpoint_with_the_replayed_world(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(checkpoints.EVERY, "khepera", 4)
+    db = tmp_path / "k.db"
+    with open_store(str(db)) as store:
+        new_khepera(store, "k")
+        live = KheperaLive.open(store, "k")
+        for act in khepera_script():
+            act(live)
+        assert replay(store, "k").ok
+        rows_ = checkpoints.rows(store, "k")
+        position, text = rows_[len(rows_) // 2]
+    forged = json.loads(text)
+    forged["world"]["pose"][0] += 0.5  # a sound row (digest redone) of a world that never was
+    body = checkpoints.canonical_json(forged["world"]).encode("utf-8")
+    forged["digest"] = checkpoints.hashlib.sha256(body).hexdigest()
+    with sqlite3.connect(db) as conn:
+        conn.execute("UPDATE rt_checkpoints SET state = ? WHERE projection = 'world:k' AND "
+                     "position = ?", (checkpoints.canonical_json(forged), position))
+    conn.close()
+    with open_store(str(db)) as store:
+        assert checkpoints.problems(store, "k") == []  # only a replay can tell
+        report = replay(store, "k")
+        assert not report.ok and report.world == (
+            f"world checkpoint at position {position} differs from the regenerated world at "
+            "/pose[0]")
+        assert any("differs from the regenerated world" in p
+                   for p in check_database(store).problems)

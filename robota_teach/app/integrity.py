@@ -1,4 +1,7 @@
-"""``check``: is a database whole? Positions, versions, payloads and projections."""
+"""``check``: is a database whole? Positions, versions, payloads, projections, and replays.
+
+Every teaching session is replayed in a fresh simulator (``app.replay``): its events, memory and
+world checkpoints must be exactly what re-executing its commands gives."""
 
 from __future__ import annotations
 
@@ -6,7 +9,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from robota_teach.app.database import projections_of
-from robota_teach.core.errors import InvalidEventError
+from robota_teach.app.replay import replay
+from robota_teach.core.errors import InvalidEventError, RobotaTeachError
 from robota_teach.core.events import decode
 from robota_teach.storage.store import EventStore
 
@@ -41,10 +45,18 @@ def check_database(store: EventStore, progress: Progress | None = None) -> Check
         if info.kind != "teaching" or memory.adapter(info.robot) is None:
             continue
         report.projections += 1
-        problem = memory.difference_from_rebuild(info.name)
-        if problem:
-            report.problems.append(f"session {info.name!r}: {problem}")
+        report.problems.extend(f"session {info.name!r}: {p}" for p in _replayed(store, info.name))
     return report
+
+
+def _replayed(store: EventStore, session: str) -> list[str]:
+    """A teaching session against a rebuild of its memory and a full re-simulating replay:
+    the regenerated events and world checkpoints must equal the stored ones exactly."""
+    try:
+        report = replay(store, session, verify=True)
+    except RobotaTeachError as exc:
+        return [f"cannot be replayed: {exc}"]
+    return [p for p in (report.memory, report.divergence, report.world) if p]
 
 
 def _check_log(store: EventStore, report: CheckReport) -> None:

@@ -8,6 +8,7 @@ executed primitives and ticks are what the fresh simulator produces for them.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from robota_teach.app.khepera_world import TeachingSession
 from robota_teach.core.events import NewEvent, StoredEvent
@@ -23,11 +24,17 @@ from robota_teach.core.khepera.events import (
 from robota_teach.core.retraction import BOOKKEEPING
 
 Progress = Callable[[str, int, int], None]
+Observer = Callable[[StoredEvent, Callable[[], dict[str, Any]]], None]
 
 
-def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None) -> list[NewEvent]:
+def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None,
+               observe: Observer | None = None) -> list[NewEvent]:
+    """The events re-issuing the stored commands produces; ``observe(item, world_state)`` is
+    called after each stored event (to compare world checkpoints)."""
     session = TeachingSession(stored[:1])
     regenerated = [NewEvent(stored[0].event, stored[0].tick)]
+    if observe is not None:
+        observe(stored[0], session.sim.to_state)
     for n, item in enumerate(stored[1:], start=2):
         before = len(session.new_events)
         if isinstance(item.event, BOOKKEEPING):  # which earlier events count has changed
@@ -36,6 +43,8 @@ def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None) 
             _reissue(session, item)
         produced = session.new_events[before:]
         regenerated.extend(produced if produced else [NewEvent(item.event, item.tick)])
+        if observe is not None:
+            observe(item, session.sim.to_state)
         if progress is not None and n % 200 == 0:
             progress("replaying", n, len(stored))
     return regenerated

@@ -1,12 +1,13 @@
 """Deterministic replay: re-execute a session's teaching commands (or a recorded run) and compare.
 
 Each robot has a replay module (named in ``app.robots``) with
-``regenerate(events, progress) -> list[NewEvent]``:
+``regenerate(events, progress, observe) -> list[NewEvent]``:
 it reads the teaching *commands* out of the stored events (which primitive was moulded, which
 key pressed, which scaffold changed), re-executes them in a fresh simulator seeded from the
 session's ``SessionStarted``, and returns the events that produces. Replay then compares them
 with the stored ones, payloads byte for byte (canonical JSON), ticks included, wall-clock times
-aside; and checks that a rebuild of the memory equals the stored projection. A recorded run is
+aside; that a rebuild of the memory equals the stored projection; and that every world checkpoint
+equals the world the replay regenerated at its position. A recorded run is
 executed again from its settings (world, seed, competence or trigger, and the teaching session's
 memory at the version it ran from) by the robot's runs module, and compared the same way.
 """
@@ -18,6 +19,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from robota_teach.app import world_checkpoints as checkpoints
 from robota_teach.app.database import projections_of
 from robota_teach.app.robots import robot_support
 from robota_teach.core.errors import NotFoundError
@@ -34,14 +36,20 @@ class ReplayReport:
     regenerated: int
     divergence: str | None = None
     memory: str | None = None
+    world: str | None = None  # the first world checkpoint that is bad or differs
 
     @property
     def ok(self) -> bool:
-        return self.divergence is None and self.memory is None
+        return self.divergence is None and self.memory is None and self.world is None
+
+    @property
+    def problem(self) -> str | None:
+        return self.divergence or self.memory or self.world
 
     def to_dict(self) -> dict[str, Any]:
         return {"session": self.session, "events": self.events, "regenerated": self.regenerated,
-                "ok": self.ok, "divergence": self.divergence, "memory": self.memory}
+                "ok": self.ok, "divergence": self.divergence, "memory": self.memory,
+                "world": self.world}
 
 
 def replay(store: EventStore, session: str, verify: bool = True,
@@ -51,7 +59,9 @@ def replay(store: EventStore, session: str, verify: bool = True,
     if info.kind == "run":  # a recorded run: executed again from its settings
         regenerated = robot_support(info.robot).runs().regenerate(store, info)
     elif info.kind == "teaching":
-        regenerated = robot_support(info.robot).replay().regenerate(stored, progress)
+        worlds = checkpoints.Verifier(store, session) if verify else None
+        regenerated = robot_support(info.robot).replay().regenerate(
+            stored, progress, None if worlds is None else worlds.observe)
     else:
         raise NotFoundError(f"session {session!r} is a {info.kind}; it cannot be replayed")
     report = ReplayReport(session, len(stored), len(regenerated))
@@ -59,6 +69,7 @@ def replay(store: EventStore, session: str, verify: bool = True,
         report.divergence = first_divergence(stored, regenerated)
     elif verify:
         report.divergence = first_divergence(stored, regenerated)
+        report.world = next(iter(worlds.finish()), None) if worlds is not None else None
         memory = projections_of(store)
         if memory.adapter(info.robot) is not None:
             report.memory = memory.difference_from_rebuild(session)

@@ -13,8 +13,10 @@ A row's state is canonical JSON::
 ``version`` is the stream version of the event at the row's position and ``event`` a digest of
 that event, so a checkpoint is only trusted for the very history it was taken after; ``digest``
 covers the world state itself. :func:`decode` checks the form and the digest and raises
-:class:`CheckpointError`; :func:`latest` also checks the event, and :func:`problems` checks every
-row of a session (for ``check``). A command that meets a bad row replays from the start.
+:class:`CheckpointError`; :func:`latest` also checks the event; :func:`problems` checks every
+row of a session that way, and a :class:`Verifier` during ``replay --verify`` (and ``check``)
+also compares each row with the world the replay regenerates there. A command that meets a bad
+row replays from the start.
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from typing import Any
 
 from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.events import StoredEvent, canonical_json, encode
+from robota_teach.core.projection import first_difference
 from robota_teach.storage.store import EventStore
 
 FORMAT = 1
@@ -111,22 +114,66 @@ def check_event(checkpoint: WorldCheckpoint, stored: StoredEvent | None) -> None
 
 
 def problems(store: EventStore, session: str) -> list[str]:
-    """What is wrong with the session's world checkpoint rows (empty when all are sound)."""
-    rows = []
-    at = store.head_position()
-    while (row := store.nearest_checkpoint(checkpoint_name(session), at=at)) is not None:
-        rows.append(row)
-        at = row[0] - 1
-    if not rows:
+    """What is wrong with the session's world checkpoint rows, short of replaying it: damaged
+    rows and rows taken after another event than the one stored there (empty when sound)."""
+    found = rows(store, session)
+    if not found:
         return []
     by_position = {e.position: e for e in store.read_all(stream=session)}
-    found = []
-    for position, text in rows:
+    bad = []
+    for position, text in found:
         try:
             check_event(decode(position, text), by_position.get(position))
         except CheckpointError as exc:
-            found.append(str(exc))
-    return found
+            bad.append(str(exc))
+    return bad
+
+
+def rows(store: EventStore, session: str) -> list[tuple[int, str]]:
+    """Every world checkpoint row of the session as stored, (position, state), oldest first."""
+    found = []
+    at = store.head_position()
+    while (row := store.nearest_checkpoint(checkpoint_name(session), at=at)) is not None:
+        found.append(row)
+        at = row[0] - 1
+    return found[::-1]
+
+
+class Verifier:
+    """Compares a session's world checkpoints with the worlds a replay regenerates.
+
+    ``observe(stored, world_state)`` is called by a replay after each stored event, with a
+    function giving the regenerated world's checkpoint state; ``problems`` then lists every
+    checkpoint row that is damaged, belongs to another history, or differs from its world.
+    """
+
+    def __init__(self, store: EventStore, session: str) -> None:
+        self.problems: list[str] = []
+        self._pending: dict[int, str] = dict(rows(store, session))
+
+    def observe(self, stored: StoredEvent, world_state: Callable[[], dict[str, Any]]) -> None:
+        text = self._pending.pop(stored.position, None)
+        if text is None:
+            return
+        try:
+            checkpoint = decode(stored.position, text)
+            check_event(checkpoint, stored)
+        except CheckpointError as exc:
+            self.problems.append(str(exc))
+            return
+        regenerated = world_state()
+        if canonical_json(regenerated) != canonical_json(checkpoint.world):
+            where = first_difference(checkpoint.world, regenerated) or "/"
+            self.problems.append(f"world checkpoint at position {stored.position} differs from "
+                                 f"the regenerated world at {where}")
+
+    def finish(self) -> list[str]:
+        """The problems found; rows the replay never reached name no event of the session."""
+        for position in sorted(self._pending):
+            self.problems.append(f"world checkpoint at position {position}: the session has "
+                                 "no event at that position")
+        self._pending = {}
+        return self.problems
 
 
 @contextmanager

@@ -60,7 +60,11 @@ def restore(
 
 
 def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
-    """Verify the database: positions, versions, payloads, and every memory against a rebuild."""
+    """Verify the database: positions, versions, payloads, memories, and replays.
+
+    Every memory is compared with a rebuild, and every teaching session is replayed in a fresh
+    simulator: its events and world checkpoints must be exactly what its commands give.
+    """
     store = get_store(ctx, create=False)
     with progress_bar("checking") as progress:
         report = integrity.check_database(store, progress)
@@ -92,4 +96,4 @@ def replay(
         report = replay_service.replay(store, session, verify, progress)
     render_result(report.to_dict(), as_json)
     if verify and not report.ok:
-        fail(report.divergence or "replay diverged")
+        fail(report.problem or "replay diverged")
