@@ -10,22 +10,23 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from robota_teach.app.khepera_eval import evaluate_session, run_session
-from robota_teach.app.khepera_lessons import teach_lesson
-from robota_teach.app.khepera_world import TeachingSession
 from robota_teach.app.live_khepera import SCAFFOLD_ALIASES, KheperaLive
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.events import LEVELS
-from robota_teach.sim.khepera import load_world
-from robota_teach.storage.store import EventStore, SessionInfo
+
+if TYPE_CHECKING:
+    from robota_teach.app.khepera_world import TeachingSession
+    from robota_teach.storage.store import EventStore, SessionInfo
 
 DEFAULT_WORLD = "obstacle-room"
 Progress = Callable[[str, int, int], None]
 
 def world_settings(world: str | None) -> dict[str, Any]:
     """Session settings for a world given by built-in name or file (default: DEFAULT_WORLD)."""
+    from robota_teach.sim.khepera.worldfile import load_world
+
     name = world or DEFAULT_WORLD
     spec = load_world(name)
     return {"world": spec.to_dict(), "world_name": Path(name).stem}
@@ -91,6 +92,8 @@ def show(store: EventStore, session: str) -> dict[str, Any]:
 def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: int | None,
                progress: Progress | None = None) -> dict[str, Any]:
     """Teach a lesson file with its scripted teachers; returns the teaching effort."""
+    from robota_teach.app.khepera_lessons import teach_lesson
+
     return teach_lesson(store, Path(lesson_path), session, seed, progress)
 
 
@@ -107,6 +110,8 @@ def run(store: EventStore, session: str, competence: str | None, world: str | No
     if steps is None:
         evaluation = store.get_session(session).settings.get("evaluation") or {}
         steps = int(evaluation.get("steps") or RUN_STEPS)
+    from robota_teach.app.khepera_eval import run_session
+
     return run_session(store, session, competence, world, seed, steps, plot)
 
 
@@ -116,6 +121,8 @@ def evaluate(store: EventStore, session: str, competence: str | None, trials: in
 
     ``keep`` stores every trial as a run session with its trajectory (listed under ``kept``).
     """
+    from robota_teach.app.khepera_eval import evaluate_session
+
     if not keep:
         return evaluate_session(store, session, competence, trials, seed)
     from robota_teach.app.khepera_runs import TrialKeeper

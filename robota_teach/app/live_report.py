@@ -14,7 +14,6 @@ from typing import Any
 
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.khepera.competences import STATE_FEATURES
-from robota_teach.core.robota.events import ActuatorChanged, SensorChanged, SoundPlayed
 
 NEAR_FORCE = 1000.0
 """A repulsive force from here up means an obstacle within about a centimetre of the body (one
@@ -152,6 +151,8 @@ class DollEvent:
 
 def doll_events(stored: list[StoredEvent]) -> list[DollEvent]:
     """The detector, actuator and loudspeaker events among ``stored``, in tick order."""
+    from robota_teach.core.robota.events import ActuatorChanged, SensorChanged, SoundPlayed
+
     found = []
     for item in stored:
         ev = item.event

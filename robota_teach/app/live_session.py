@@ -43,6 +43,7 @@ class LiveSession:
         self._since_checkpoint = 0
         self._stale = True
         self._busy = False
+        self.projections.note_session(info.name, info.robot, info.kind)
         self.reload()
 
     @classmethod

@@ -122,6 +122,10 @@ class MemoryProjections:
 
     # ---- a writer that folds for itself (app.live) ----------------------------------------
 
+    def note_session(self, name: str, robot: str, kind: str) -> None:
+        """Tell the projections what a session is (saves looking its row up again)."""
+        self._robots.setdefault(name, (robot, kind))
+
     def live_state(self, session: str, last: int | None = None) -> Any:
         """The teaching session's memory after its last event (at position ``last`` when
         given), kept here for the next append.
@@ -133,7 +137,8 @@ class MemoryProjections:
         live = self._live.get(session)
         if live is None or (last is not None and live.position != last):
             adapter = self._teaching_adapter(session)
-            live = self._live[session] = self._load(adapter, session, self.store.head_position())
+            upto = self.store.head_position() if last is None else last
+            live = self._live[session] = self._load(adapter, session, upto)
         return live.state
 
     @contextmanager
@@ -218,10 +223,13 @@ class MemoryProjections:
         return None if where is None else f"state differs from a rebuild at {where}"
 
     def _teaching_adapter(self, session: str) -> FoldAdapter:
-        info = self.store.get_session(session)
-        adapter = self.adapter(info.robot)
-        if info.kind != "teaching" or adapter is None:
-            raise NotFoundError(f"session {session!r} is a {info.kind} and has no memory")
+        if session not in self._robots:
+            info = self.store.get_session(session)
+            self._robots[session] = (info.robot, info.kind)
+        robot, kind = self._robots[session]
+        adapter = self.adapter(robot)
+        if kind != "teaching" or adapter is None:
+            raise NotFoundError(f"session {session!r} is a {kind} and has no memory")
         return adapter
 
 

@@ -34,6 +34,7 @@ from robota_teach.core.projection import first_difference
 from robota_teach.storage.store import EventStore
 
 FORMAT = 1
+LATEST = 2**62  # a position after any real one ("the latest checkpoint")
 EVERY = {"khepera": 32, "robota": 256}
 """A checkpoint is written once at least this many events came since the last one. A Khepera
 event costs a simulator step to replay and a checkpoint is about 1 kB; a Robota act writes
@@ -95,7 +96,7 @@ def latest(store: EventStore, session: str) -> tuple[WorldCheckpoint, list[Store
 
     CheckpointError when the row is damaged or taken after another history than the stored one.
     """
-    row = store.nearest_checkpoint(checkpoint_name(session), at=store.head_position())
+    row = store.nearest_checkpoint(checkpoint_name(session), at=LATEST)
     if row is None:
         return None
     checkpoint = decode(*row)
@@ -132,7 +133,7 @@ def problems(store: EventStore, session: str) -> list[str]:
 def rows(store: EventStore, session: str) -> list[tuple[int, str]]:
     """Every world checkpoint row of the session as stored, (position, state), oldest first."""
     found = []
-    at = store.head_position()
+    at = LATEST
     while (row := store.nearest_checkpoint(checkpoint_name(session), at=at)) is not None:
         found.append(row)
         at = row[0] - 1

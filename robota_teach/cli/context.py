@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import typer
 
-from robota_teach.app.database import open_store
-from robota_teach.storage.store import EventStore
+if TYPE_CHECKING:
+    from robota_teach.storage.store import EventStore
 
 DEFAULT_DB = "robota-teach.db"
 DB_ENV = "ROBOTA_TEACH_DB"
@@ -26,6 +27,8 @@ def get_store(ctx: typer.Context, create: bool = True) -> EventStore:
         root.obj = {}
     store = root.obj.get("store")
     if store is None:
+        from robota_teach.app.database import open_store
+
         store = open_store(db_target(ctx), create=create)
         root.obj["store"] = store
         root.call_on_close(store.close)

@@ -11,16 +11,23 @@ import sys
 from typing import Annotated, Any
 
 import typer
-from rich.console import Console
-from sqlalchemy.exc import OperationalError
 from typer.core import TyperGroup
 
 from robota_teach import __version__
 from robota_teach.core.errors import RobotaTeachError
-from robota_teach.storage.database import first_line
 
-console = Console()
-err_console = Console(stderr=True)
+_CONSOLES = {"console": False, "err_console": True}  # name -> on stderr
+
+
+def __getattr__(name: str) -> Any:
+    """``console`` and ``err_console``: rich Consoles made on first import, so that importing
+    the CLI does not import rich until a command that prints with it is loaded."""
+    if name not in _CONSOLES:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    from rich.console import Console
+
+    made = globals()[name] = Console(stderr=_CONSOLES[name])
+    return made
 
 
 def print_version(ctx: typer.Context, value: bool) -> None:
@@ -71,11 +78,21 @@ class CommandGroup(TyperGroup):
             return super().invoke(ctx)
         except RobotaTeachError as exc:
             fail(str(exc))
-        except OperationalError as exc:
-            fail(f"database error: {first_line(exc)}")
         except OSError as exc:
             name = f": {exc.filename}" if getattr(exc, "filename", None) else ""
             fail(f"{exc.strerror or exc}{name}")
+        except Exception as exc:
+            if _is_database_error(exc):
+                from robota_teach.storage.database import first_line
+
+                fail(f"database error: {first_line(exc)}")
+            raise
+
+
+def _is_database_error(exc: Exception) -> bool:
+    """An SQLAlchemy OperationalError (looked up only if SQLAlchemy was ever imported)."""
+    sa_exc = sys.modules.get("sqlalchemy.exc")
+    return sa_exc is not None and isinstance(exc, sa_exc.OperationalError)
 
 
 def fail(message: str) -> None:

@@ -12,7 +12,8 @@ from typing import Annotated, Any
 import typer
 
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import JsonFlag, console, print_json
+from robota_teach.cli.framework import JsonFlag, print_json
+from robota_teach.cli.render import changes_text, pose_text, say, stored_text
 from robota_teach.core.errors import ValidationError
 
 SessionArg = Annotated[str, typer.Argument(help="A khepera teaching session.")]
@@ -33,13 +34,18 @@ def _app() -> Any:
 
 
 def _report(result: dict[str, Any], as_json: bool, what: str) -> None:
+    """What the act did: the events stored, the pose, the features that changed, warnings."""
     if as_json:
         print_json(result)
         return
     learning = result.get("learning")
     where = f"learning {learning!r} ({result.get('level')})" if learning else "not learning"
-    console.print(f"{what}: {result['events']} event(s) recorded in {result['session']!r}; "
-                  f"{where}; tick {result['tick']}.")
+    say(f"{what}: {stored_text(result)} in {result['session']!r}; {where}; "
+        f"tick {result['tick']}.")
+    say(f"  pose: {pose_text(result['pose'])}")
+    say(f"  changed: {changes_text(result['changed'])}")
+    for warning in result["warnings"]:
+        say(f"  warning: {warning}")
 
 
 def mould(

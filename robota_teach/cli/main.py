@@ -1,4 +1,9 @@
-"""The ``robota-teach`` command: teach robots by demonstration and inspect what they learned."""
+"""The ``robota-teach`` command: teach robots by demonstration and inspect what they learned.
+
+Commands are named in ``COMMANDS`` and their modules imported only when one is used (see
+``cli.lazy``), so ``--help`` and ``--version`` answer at once. A command module defines its
+commands in ``register(app)``; a new top-level command needs its line here too.
+"""
 
 from __future__ import annotations
 
@@ -6,23 +11,81 @@ from typing import Annotated
 
 import typer
 
-from robota_teach.cli import (
-    console_cmds,
-    demo_cmds,
-    episodes_cmds,
-    khepera_cmds,
-    maintenance_cmds,
-    memory_cmds,
-    robota_cmds,
-    store_cmds,
-    teach_cmds,
-)
 from robota_teach.cli.context import DB_ENV, DEFAULT_DB
-from robota_teach.cli.framework import VersionFlag, new_typer
+from robota_teach.cli.framework import VersionFlag
+from robota_teach.cli.lazy import LazyCommand, LazyGroup
 
-app = new_typer(
-    "Teach robots by demonstration, keep every teaching act as an event, and inspect, diff "
-    "and replay what they learned."
+_TABLE = (
+    ("demo", "demo_cmds",
+     "Teach both robots every built-in experiment, run and evaluate them, and summarise."),
+    ("run", "teach_cmds",
+     "Execute what a session learned, recording the run as its own stream of events."),
+    ("evaluate", "teach_cmds", "Measure what a session learned: success rate over trials."),
+    ("plot", "teach_cmds",
+     "Draw a recorded run again from its stored trajectory (the figure of `run --plot`)."),
+    ("status", "status_cmds",
+     "Where a teaching session is now: pose and named state, or the doll; what it learned."),
+    ("mould", "khepera_cmds",
+     "Move the robot through ACTION (recorded as a moulding step while learning)."),
+    ("learn", "khepera_cmds",
+     "Start learning a competence (new, or more episodes of an existing one), or stop."),
+    ("goal", "khepera_cmds", "Mark the current state as a goal of the task being learned."),
+    ("negative", "khepera_cmds",
+     "Negative example: in the current state REJECTED is wrong, do ACTION instead."),
+    ("scaffold", "khepera_cmds",
+     "Change the environment around the robot (every change is recorded)."),
+    ("press", "robota_cmds", "Press KEY on the doll's keyboard."),
+    ("touch", "robota_cmds", "Touch one of the doll's switches."),
+    ("show", "robota_cmds",
+     "Make a movement in front of the doll (it mirrors it through its predefined wiring)."),
+    ("tilt", "robota_cmds", "Tilt the doll (upright <-> lying)."),
+    ("record", "robota_cmds", "Record the sound slot of KEY (TEXT stands for the recording)."),
+    ("wait", "robota_cmds", "Let TICKS ticks pass (the doll keeps acting on what it retrieves)."),
+    ("rebuild", "maintenance_cmds", "Rebuild learned memories from scratch, from the event log."),
+    ("retract", "maintenance_cmds",
+     "Forget a bad demonstration: its events stay in the log but leave the memory."),
+    ("restore", "maintenance_cmds", "Undo a retraction."),
+    ("check", "maintenance_cmds",
+     "Verify the database: positions, versions, payloads, memories, and replays."),
+    ("replay", "maintenance_cmds",
+     "Re-execute a session's teaching commands in a fresh simulator, from its recorded seed."),
+    ("undo", "episodes_cmds",
+     "Take back the last teaching act (a mould, goal, scaffold, key press, ...); repeat to "
+     "walk back further. `redo` brings it back."),
+    ("redo", "episodes_cmds",
+     "Bring back the last act `undo` took, until something new is taught."),
+    ("init", "store_cmds", "Create the database (or upgrade an older one in place)."),
+    ("export", "store_cmds",
+     "Export a session: JSON Lines for `import`, or step rows for other tools."),
+    ("import", "store_cmds",
+     "Import an exported session: all of it, or nothing if it conflicts or is malformed."),
+    ("teach", "console_cmds",
+     "Teach SESSION by hand in a live terminal console; press ? in it for the keys."),
+    ("session", "teach_cmds", "Create teaching sessions (and list or show them, like `sessions`)."),
+    ("lesson", "teach_cmds", "List and run built-in or user-written lessons."),
+    ("drama", "robota_cmds", "Inspect and edit a Robota session's DRAMA network."),
+    ("episodes", "episodes_cmds",
+     "List a teaching session's episodes, and drop or restore them by number."),
+    ("memory", "memory_cmds", "Show, query, diff, export, import and classify kNN memory tables."),
+    ("sessions", "store_cmds", "List and inspect teaching sessions and recorded runs."),
+    ("events", "store_cmds", "Read the event log."),
+)
+COMMANDS = {name: LazyCommand(f"robota_teach.cli.{module}", text) for name, module, text in _TABLE}
+
+
+class RootGroup(LazyGroup):
+    table = COMMANDS
+
+
+app = typer.Typer(
+    cls=RootGroup,
+    help="Teach robots by demonstration, keep every teaching act as an event, and inspect, "
+         "diff and replay what they learned.\n\n"
+         "Example: robota-teach session new k1 --robot khepera && robota-teach mould k1 forward",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+    rich_markup_mode=None,
 )
 
 
@@ -39,8 +102,3 @@ def main(
     version: VersionFlag = False,
 ) -> None:
     ctx.obj = {"db": db}
-
-
-for module in (demo_cmds, teach_cmds, khepera_cmds, robota_cmds, memory_cmds,
-               maintenance_cmds, episodes_cmds, store_cmds, console_cmds):
-    module.register(app)

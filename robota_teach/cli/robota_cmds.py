@@ -22,6 +22,7 @@ from robota_teach.cli.framework import (
     new_typer,
     print_json,
 )
+from robota_teach.cli.render import say, stored_text, timeline_text
 from robota_teach.core.errors import ValidationError
 
 SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
@@ -43,16 +44,14 @@ def _app() -> Any:
 
 
 def _report(result: dict[str, Any], as_json: bool, what: str) -> None:
+    """What the act did: the events stored, then what the doll saw and did, in tick order."""
     if as_json:
         print_json(result)
         return
-    console.print(f"{what}: {result['events']} event(s) recorded in {result['session']!r}; "
-                  f"now at tick {result['clock']}.")
-    for kind in ("sensors", "actuators"):
-        for bit in result[kind]:
-            console.print(f"  tick {bit['tick']:>7}  {bit['unit']} -> {bit['value']}")
-    for sound in result["sounds"]:
-        console.print(f"  tick {sound['tick']:>7}  plays slot {sound['key']}: {sound['text']!r}")
+    say(f"{what}: {stored_text(result)} in {result['session']!r}; now at tick "
+        f"{result['clock']}.")
+    for item in result["timeline"]:
+        say(f"  {timeline_text(item)}")
 
 
 def press(ctx: typer.Context, session: SessionArg,

@@ -1,8 +1,11 @@
 """Domain events: frozen dataclasses with a type name and a schema version.
 
-Events are registered with :func:`event_type`. Serialisation is canonical JSON (sorted keys, no
-whitespace, no NaN), so the same event always encodes to the same bytes. Old schema versions are
-upcast on read by functions registered with :func:`upcaster`; stored payloads are never rewritten.
+Events are registered with :func:`event_type` when their module is imported; decoding a type not
+registered yet imports every event module (``core.all_events``) first, so a command imports the
+event modules of the robot it works on and not the others. Serialisation is canonical JSON
+(sorted keys, no whitespace, no NaN), so the same event always encodes to the same bytes. Old
+schema versions are upcast on read by functions registered with :func:`upcaster`; stored
+payloads are never rewritten.
 
 Lists in JSON come back as tuples, so decoded events stay immutable and compare equal to the
 events that were encoded.
@@ -89,6 +92,8 @@ def upcaster(name: str, from_version: int) -> Callable[[Upcaster], Upcaster]:
 
 
 def registered_types() -> dict[str, type[DomainEvent]]:
+    from robota_teach.core import all_events  # noqa: F401
+
     return dict(_REGISTRY)
 
 
@@ -158,10 +163,14 @@ def from_payload(name: str, version: int, payload: JSONDict) -> DomainEvent:
 
 
 def _lookup(name: str) -> type[DomainEvent]:
-    try:
-        return _REGISTRY[name]
-    except KeyError:
-        raise InvalidEventError(f"unknown event type {name!r}") from None
+    cls = _REGISTRY.get(name)
+    if cls is None:  # not imported yet: import every module that registers event types
+        from robota_teach.core import all_events  # noqa: F401
+
+        cls = _REGISTRY.get(name)
+    if cls is None:
+        raise InvalidEventError(f"unknown event type {name!r}")
+    return cls
 
 
 def _to_json(value: Any) -> Any:

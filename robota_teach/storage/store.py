@@ -16,7 +16,6 @@ from typing import Any, NamedTuple
 from sqlalchemy import Connection, Engine, func, select
 from sqlalchemy.exc import IntegrityError
 
-from robota_teach.core import all_events  # noqa: F401  (registers every event type)
 from robota_teach.core.errors import ConcurrencyConflictError, NotFoundError, ValidationError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
 from robota_teach.core.session import ROBOT_KINDS, SessionStarted

@@ -20,23 +20,31 @@ DEFAULT_BINS = 20
 
 
 class FeatureCounts:
-    """Distinct values of one feature with a class-count row per value, grown incrementally."""
+    """Distinct values of one feature with a class-count row per value, grown incrementally.
+
+    The first batch of rows (a table read back from a checkpoint) fills slots ``0..`` with its
+    distinct values in sorted order, found again by binary search; values added later are
+    found through a dict. (A dict of every value would cost more to build than the rest of
+    loading the table.)
+    """
 
     def __init__(self) -> None:
-        self._index: dict[float, int] = {}
+        self._index: dict[float, int] = {}  # slot of each value added after the first batch
+        self._sorted = 0  # slots below this hold the first batch's values, sorted
+        self._n = 0
         self._values = np.empty(16, dtype=float)
         self._counts = np.zeros((16, 1), dtype=np.int32)
 
     @property
     def n_distinct(self) -> int:
-        return len(self._index)
+        return self._n
 
     def minmax(self) -> tuple[float, float]:
         values = self._values[: self.n_distinct]
         return float(values.min()), float(values.max())
 
     def add(self, value: float, class_index: int) -> None:
-        slot = self._index.get(value)
+        slot = self._slot(value)
         if slot is None:
             slot = self._new_slot(value)
         self._ensure_classes(class_index + 1)
@@ -44,12 +52,19 @@ class FeatureCounts:
 
     def add_many(self, column: np.ndarray, class_indices: np.ndarray) -> None:
         uniques, inverse = np.unique(column, return_inverse=True)
-        slots = np.empty(len(uniques), dtype=np.int64)
-        for position, value in enumerate(uniques.tolist()):
-            slot = self._index.get(value)
-            slots[position] = self._new_slot(value) if slot is None else slot
+        if not self._n:  # the first rows (a table loaded from a checkpoint): all at once
+            self._take(uniques)
+            slots = np.arange(len(uniques), dtype=np.int64)
+        else:
+            slots = np.empty(len(uniques), dtype=np.int64)
+            for position, value in enumerate(uniques.tolist()):
+                slot = self._slot(value)
+                slots[position] = self._new_slot(value) if slot is None else slot
         self._ensure_classes(int(class_indices.max()) + 1)
-        np.add.at(self._counts, (slots[inverse.ravel()], class_indices), 1)
+        used, classes = self.n_distinct, self._counts.shape[1]
+        cells = slots[inverse.ravel()] * classes + class_indices
+        self._counts[:used] += np.bincount(cells, minlength=used * classes).reshape(
+            used, classes).astype(np.int32)
 
     def binned_counts(self, bins: int) -> np.ndarray:
         """Class counts per bin (rows), distinct values sorted and split as TiMBL does."""
@@ -60,13 +75,30 @@ class FeatureCounts:
         starts = np.concatenate(([0], np.cumsum(sizes)[:-1]))
         return np.add.reduceat(sorted_counts, starts, axis=0)
 
+    def _take(self, uniques: np.ndarray) -> None:
+        """Slots 0.. for the sorted distinct ``uniques`` of an empty feature (the slots
+        ``_new_slot`` would give them one by one)."""
+        size = max(16, len(uniques))
+        self._values = np.empty(size, dtype=float)
+        self._values[: len(uniques)] = uniques
+        self._counts = np.zeros((size, self._counts.shape[1]), dtype=np.int32)
+        self._n = self._sorted = len(uniques)
+
+    def _slot(self, value: float) -> int | None:
+        if self._sorted:
+            at = int(np.searchsorted(self._values[: self._sorted], value))
+            if at < self._sorted and self._values[at] == value:
+                return at
+        return self._index.get(value)
+
     def _new_slot(self, value: float) -> int:
-        slot = len(self._index)
+        slot = self._n
         if slot == len(self._values):
             self._values = np.concatenate((self._values, np.empty_like(self._values)))
             self._counts = np.concatenate((self._counts, np.zeros_like(self._counts)))
         self._values[slot] = value
         self._index[value] = slot
+        self._n += 1
         return slot
 
     def _ensure_classes(self, n_classes: int) -> None:

@@ -8,6 +8,7 @@ is pure: no I/O, and equal contents give equal state.
 
 from __future__ import annotations
 
+import base64
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -137,11 +138,11 @@ class MemoryTable:
         label_list = list(labels)
         if len(label_list) != len(matrix):
             raise ValidationError(f"{len(matrix)} rows but {len(label_list)} labels")
-        for label in label_list:
-            _check_label(label)
+        distinct = _distinct_labels(label_list)
         if not len(matrix):
             return
-        class_ids = np.array([self._class_id(label) for label in label_list], dtype=np.int64)
+        ids = {label: self._class_id(label, count) for label, count in distinct.items()}
+        class_ids = np.array([ids[label] for label in label_list], dtype=np.int64)
         self._grow(len(matrix))
         self._data[self._n : self._n + len(matrix)] = matrix
         self._class_of_row[self._n : self._n + len(matrix)] = class_ids
@@ -211,22 +212,24 @@ class MemoryTable:
 
     # ----------------------------------------------------------------- state
     def to_state(self) -> dict[str, Any]:
-        """JSON-able state; equal tables give equal state."""
+        """JSON-able state; equal tables give equal state. The rows are packed as the base64
+        of their little-endian float64 values (exact, and quick to read back)."""
         return {
             "feature_names": list(self._names),
             "k": self._k,
-            "rows": self._data[: self._n].tolist(),
+            "rows": pack_rows(self._data[: self._n]),
             "labels": list(self._row_labels),
         }
 
     @classmethod
     def from_state(cls, state: dict[str, Any]) -> MemoryTable:
+        """The table ``to_state`` described (rows packed, or as a list of lists as before)."""
         try:
             table = cls(state["feature_names"], state.get("k"))
-            rows, labels = state["rows"], state["labels"]
-        except (KeyError, TypeError) as exc:
+            rows, labels = unpack_rows(state["rows"], len(table.feature_names)), state["labels"]
+        except (KeyError, TypeError, ValueError) as exc:
             raise ValidationError(f"invalid memory table state: {exc}") from exc
-        if rows:
+        if len(rows):
             table.add_many(rows, labels)
         return table
 
@@ -290,14 +293,15 @@ class MemoryTable:
         )
         return ExplainedLevel(level=number, distance=level.distance, rows=rows)
 
-    def _class_id(self, label: str) -> int:
+    def _class_id(self, label: str, rows: int = 1) -> int:
+        """The class index of ``label`` (a new one is added last), counting ``rows`` more."""
         index = self._class_index.get(label)
         if index is None:
             index = len(self._classes)
             self._class_index[label] = index
             self._classes.append(label)
             self._class_totals.append(0)
-        self._class_totals[index] += 1
+        self._class_totals[index] += rows
         return index
 
     def _grow(self, extra: int) -> None:
@@ -337,12 +341,43 @@ class MemoryTable:
         return _check_k(k) or self.effective_k()
 
 
+def pack_rows(rows: np.ndarray) -> dict[str, Any]:
+    return {"float64": base64.b64encode(rows.astype("<f8").tobytes()).decode("ascii"),
+            "shape": list(rows.shape)}
+
+
+def unpack_rows(rows: Any, width: int) -> Any:
+    """A ``pack_rows`` dict as an array; a list of rows (the older form) as it is."""
+    if not isinstance(rows, dict):
+        return rows
+    shape = tuple(int(n) for n in rows["shape"])
+    if len(shape) != 2 or shape[1] != width:
+        raise ValueError(f"packed rows of shape {shape}, expected (n, {width})")
+    data = np.frombuffer(base64.b64decode(rows["float64"]), dtype="<f8")
+    return data.reshape(shape)
+
+
 def _check_k(k: int | None) -> int | None:
     if k is None:
         return None
     if isinstance(k, bool) or not isinstance(k, int | np.integer) or k < 1:
         raise ValidationError(f"k must be a positive integer, got {k!r}")
     return int(k)
+
+
+def _distinct_labels(labels: list[str]) -> dict[str, int]:
+    """Each label once, in order of first appearance, with its count; each one checked."""
+    try:
+        counts: dict[str, int] = {}
+        for label in labels:
+            counts[label] = counts.get(label, 0) + 1
+    except TypeError:  # an unhashable label: report it as any bad label is
+        counts = {}
+        for label in labels:
+            _check_label(label)
+    for label in counts:
+        _check_label(label)
+    return counts
 
 
 def _check_label(label: object) -> None:

@@ -1,0 +1,148 @@
+"""Teaching by hand: the cost of one act must not grow with the session, and commands start fast.
+
+Measured in one run, each against a baseline measured in the same run:
+
+1. In process, one moulding step of a live session (``app.live``: the act simulated, its event
+   appended, the memory folded) with 100 and with 10,000 events before it. Target: the 10k/100
+   ratio of the medians <= 1.2, and the median <= 2 ms.
+2. As a whole process, one ``robota-teach mould`` on a 10,000-event session against the import
+   floor ``python -c "import sqlalchemy, numpy"``. Target: <= 1.5x.
+3. ``robota-teach --version`` against ``python -c pass``. Target: <= 4x.
+
+Processes are started alternately with their baseline (so both see the same machine load),
+with bytecode caching on (as in an installed package) after one warm-up run; the figures are
+medians of wall-clock time, with CPU time (user + system) beside them.
+
+Each step is one append, committed with SQLite's ``synchronous = FULL``: its wall-clock time
+includes the disk's fsync, which on a busy shared disk is most of it. The CPU time beside it
+is the step's own cost; ``--dir /dev/shm`` measures the step without the disk.
+
+Usage: ``python benchmarks/bench_teaching.py [--steps 200] [--runs 15] [--dir DIR]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from robota_teach.app.database import open_store  # noqa: E402
+from robota_teach.app.khepera import world_settings  # noqa: E402
+from robota_teach.app.khepera_lessons import fresh_session  # noqa: E402
+from robota_teach.app.live import KheperaLive  # noqa: E402
+from robota_teach.app.live_session import create_session  # noqa: E402
+from robota_teach.core.session import SessionStarted  # noqa: E402
+from robota_teach.storage.store import EventStore  # noqa: E402
+
+MOVES = ("forward", "turn_left", "backward", "turn_right")
+
+
+def build(store: EventStore, name: str, events: int) -> None:
+    """A Khepera session learning one task, with ``events`` events (moulds of primitives)."""
+    teaching = fresh_session(name, 3, world_settings("empty"))
+    teaching.start("task", "Roam")
+    n = 0
+    while len(teaching.new_events) < events - 1:
+        teaching.mould(MOVES[n % len(MOVES)])
+        n += 1
+    started = SessionStarted(name, "khepera", 3, "teaching", None, teaching.settings)
+    create_session(store, started, teaching.new_events, teaching.sim.to_state)
+
+
+def time_steps(store: EventStore, name: str, steps: int) -> tuple[float, float]:
+    """Median wall-clock and CPU seconds of one mould step of a live session."""
+    live = KheperaLive.open(store, name)
+    for n in range(10):  # warm-up
+        live.mould(MOVES[n % len(MOVES)])
+    walls, cpus = [], []
+    for n in range(steps):
+        wall, cpu = time.perf_counter(), time.process_time()
+        live.mould(MOVES[n % len(MOVES)])
+        walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
+    return statistics.median(walls), statistics.median(cpus)
+
+
+def in_process(tmp: Path, steps: int) -> None:
+    with open_store(str(tmp / "steps.db")) as store:
+        medians = {}
+        for events in (100, 10_000):
+            build(store, f"s{events}", events)
+            medians[events] = time_steps(store, f"s{events}", steps)
+            wall, cpu = medians[events]
+            print(f"in process, one mould step after {events:>6} events: {wall * 1e3:.3f} ms "
+                  f"(CPU {cpu * 1e3:.3f} ms; medians of {steps})")
+    (small, small_cpu), (large, large_cpu) = medians[100], medians[10_000]
+    ratio = large / small
+    print(f"  ratio 10,000 / 100: {ratio:.2f} ({verdict(ratio <= 1.2)} <= 1.2; CPU "
+          f"{large_cpu / small_cpu:.2f}); median at 10,000: {large * 1e3:.3f} ms "
+          f"({verdict(large <= 2e-3)} <= 2 ms; CPU {large_cpu * 1e3:.3f} ms)")
+
+
+def run_process(command: list[str], env: dict[str, str]) -> tuple[float, float]:
+    """Wall-clock and CPU seconds of one run of ``command``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, env=env)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def against(label: str, command: list[str], baseline: list[str], runs: int, target: float,
+            env: dict[str, str]) -> None:
+    run_process(command, env)  # warm-up: compiles the bytecode caches
+    run_process(baseline, env)
+    ours, base = [], []
+    for _ in range(runs):
+        ours.append(run_process(command, env))
+        base.append(run_process(baseline, env))
+    wall, cpu = (statistics.median(t[i] for t in ours) for i in (0, 1))
+    base_wall, base_cpu = (statistics.median(t[i] for t in base) for i in (0, 1))
+    ratio = wall / base_wall
+    print(f"{label}: {wall * 1e3:.0f} ms against {base_wall * 1e3:.0f} ms (medians of {runs}): "
+          f"{ratio:.2f}x ({verdict(ratio <= target)} <= {target:g}x); CPU {cpu * 1e3:.0f} ms "
+          f"against {base_cpu * 1e3:.0f} ms: {cpu / base_cpu:.2f}x")
+
+
+def verdict(ok: bool) -> str:
+    return "meets" if ok else "MISSES"
+
+
+def whole_process(tmp: Path, runs: int) -> None:
+    db = str(tmp / "big.db")
+    with open_store(db) as store:
+        build(store, "big", 10_000)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    tool = str(Path(sys.executable).with_name("robota-teach"))
+    python = sys.executable
+    against("`robota-teach mould` on a 10,000-event session",
+            [tool, "--db", db, "mould", "big", "turn_left"],
+            [python, "-c", "import sqlalchemy, numpy"], runs, 1.5, env)
+    against("`robota-teach --version`", [tool, "--version"], [python, "-c", "pass"], runs, 4.0,
+            env)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=200)
+    parser.add_argument("--runs", type=int, default=15)
+    parser.add_argument("--dir", default=None,
+                        help="Where to put the databases (default: the system's temp folder); "
+                             "a tmpfs such as /dev/shm takes the disk's fsync out of the step.")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory(dir=args.dir) as tmp:
+        in_process(Path(tmp), args.steps)
+        whole_process(Path(tmp), args.runs)
+
+
+if __name__ == "__main__":
+    main()

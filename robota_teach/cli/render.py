@@ -1,0 +1,39 @@
+"""Rendering the result of a teaching act as the lines a command prints."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import typer
+
+
+def say(text: str) -> None:
+    """One line of output, as it is (no markup, no wrapping)."""
+    typer.echo(text)
+
+
+def stored_text(result: dict[str, Any]) -> str:
+    """``3 event(s) stored (positions 12-14)``, from an act's result."""
+    positions = [s["position"] for s in result["stored"]]
+    if not positions:
+        return "nothing stored"
+    span = (f"position {positions[0]}" if len(positions) == 1
+            else f"positions {positions[0]}-{positions[-1]}")
+    return f"{len(positions)} event(s) stored ({span})"
+
+
+def pose_text(pose: dict[str, Any]) -> str:
+    return f"({pose['x']:.1f}, {pose['y']:.1f}) cm, heading {pose['heading_deg']:+.0f} deg"
+
+
+def changes_text(changed: dict[str, dict[str, float]]) -> str:
+    if not changed:
+        return "none"
+    return ", ".join(f"{name} {c['from']:.4g} -> {c['to']:.4g}" for name, c in changed.items())
+
+
+def timeline_text(item: dict[str, Any]) -> str:
+    if item["kind"] == "sound":
+        return f"tick {item['tick']:>7}  plays slot {item['unit'].split(':')[1]}: " \
+               f"{item['value']!r}"
+    return f"tick {item['tick']:>7}  {item['unit']} -> {item['value']}"

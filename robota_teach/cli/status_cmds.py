@@ -1,0 +1,90 @@
+"""``status SESSION``: where a teaching session is now, what it learned, its last events."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from robota_teach.cli.context import get_store
+from robota_teach.cli.framework import JsonFlag, print_json
+from robota_teach.cli.render import pose_text, say
+
+
+def register(app: typer.Typer) -> None:
+    app.command("status")(status)
+
+
+def status(
+    ctx: typer.Context,
+    session: Annotated[str, typer.Argument(help="A khepera or robota teaching session.")],
+    last: Annotated[int, typer.Option("--last", min=0, help="How many recent events to list.")]
+    = 10,
+    plot: Annotated[Path | None, typer.Option(
+        "--plot", help="Draw it now to a PNG: the Khepera's world, or the doll's last 20 s.")]
+    = None,
+    as_json: JsonFlag = False,
+) -> None:
+    """Where a teaching session is now: pose and named state, or the doll; what it learned.
+
+    Example: robota-teach status k1 --plot now.png
+    """
+    from robota_teach.app.status import status as session_status
+
+    view = session_status(get_store(ctx, create=False), session, last, plot)
+    if as_json:
+        print_json(view)
+        return
+    for line in (khepera_lines(view) if view["robot"] == "khepera" else robota_lines(view)):
+        say(line)
+    if view["last_events"]:
+        say("last events:")
+        for e in view["last_events"]:
+            say(f"  {e['position']:>7}  {e['type']:<22} tick {e['tick']:>6}  {e['summary']}")
+    for note in view["notes"]:
+        say(f"note: {note}")
+    if "plot" in view:
+        say(f"figure written to {view['plot']}")
+
+
+def khepera_lines(view: dict[str, Any]) -> list[str]:
+    learning, gripper = view["learning"], view["gripper"]
+    doing = (f"learning {learning['label']!r} ({learning['level']})" if learning["label"]
+             else "not learning (moulds run in intermediate mode)")
+    held = gripper["carried"] or ("an object between the fingers" if gripper["object_present"]
+                                  else "nothing")
+    lines = [f"{view['session']} (khepera), version {view['version']}, tick {view['tick']}: "
+             f"{doing}",
+             f"  pose: {pose_text(view['pose'])}",
+             f"  arm {'up' if gripper['arm_up'] else 'down'}, gripper "
+             f"{'open' if gripper['open'] else 'closed'}, holding {held}",
+             "  state:"]
+    lines += [f"    {name:<18} {value:.4g}" for name, value in view["features"].items()]
+    hierarchy = view["hierarchy"]
+    lines.append("competences:" if hierarchy["competences"] else "competences: none yet")
+    for c in hierarchy["competences"]:
+        if c["level"] == "sequence":
+            detail = " ".join(c["steps"])
+        else:
+            weights = ", ".join(f"{w['feature']} {w['weight']:.2f}" for w in c.get(
+                "top_weights", ())) or "none"
+            detail = f"{c['rows']} rows, k {c.get('k', '-')}, {c['goals']} goal(s), " \
+                     f"top weights: {weights}"
+        top = " (the behaviour run by default)" if c["label"] == hierarchy["top"] else ""
+        lines.append(f"  {c['label']:<16} {c['level']:<9} {detail}{top}")
+    return lines
+
+
+def robota_lines(view: dict[str, Any]) -> list[str]:
+    lines = [f"{view['session']} (robota), version {view['version']}, clock {view['clock']} "
+             f"ticks ({view['clock'] * 50 / 1000:g} s), {view['keys']} keys, posture "
+             f"{view['posture']}",
+             f"  on: {', '.join(view['on']) or 'nothing'}",
+             "  sound slots: " + (", ".join(f"{k} {v!r}" for k, v in view["slots"].items())
+                                  or "none recorded")]
+    lines.append("strongest learned connections:" if view["connections"]
+                 else "learned connections: none yet")
+    lines += [f"  {c['src']} -> {c['dst']}: cf {c['cf']:g}, tp {c['tp']:.4f}, delay "
+              f"{c['delay_ticks']:.1f} ticks" for c in view["connections"]]
+    return lines
