@@ -1,4 +1,4 @@
-"""What teaching commands print: pose, changed features and warnings; the doll's timeline; status."""
+"""What teaching commands print: pose, changed features, warnings; the doll's timeline; status."""
 
 from __future__ import annotations
 

@@ -69,12 +69,15 @@ def shown(db: Path, session: str) -> dict:
     return {key: data[key] for key in ("rows", "weights", "k", "size")}
 
 
-def copy_without(store: EventStore, source: str, name: str, first: int, last: int) -> None:
-    """A fresh session holding ``source``'s recorded events except positions first..last."""
+def copy_without(store: EventStore, source: str, target: EventStore, name: str, first: int,
+                 last: int) -> None:
+    """A fresh session in ``target`` holding ``source``'s recorded events except positions
+    first..last. (Its stored states no longer replay, so it lives in a database of its own,
+    away from the `check` of the database under test.)"""
     info = store.get_session(source)
     kept = [NewEvent(e.event, e.tick) for e in store.read_stream(source)[1:]
             if not first <= e.position <= last and not isinstance(e.event, BOOKKEEPING)]
-    store.create_session(name, "khepera", info.seed, settings=info.settings, first_events=kept)
+    target.create_session(name, "khepera", info.seed, settings=info.settings, first_events=kept)
 
 
 def test_episodes_are_listed_with_their_competence_counts_and_set_up(live_store,
@@ -102,13 +105,15 @@ def test_drop_the_second_of_three_then_restore_it(live_store, db_path) -> None:
     teach(live_store, "k", EPISODE_1 + EPISODE_2 + EPISODE_3)
     whole, whole_rows = memory(live_store, "k"), shown(db_path, "k")
     second = listed(db_path, "k")[1]["positions"]
-    copy_without(live_store, "k", "only-1-and-3", *second)
+    copy_db = db_path.with_name("copy.db")
+    with open_store(str(copy_db)) as copies:
+        copy_without(live_store, "k", copies, "only-1-and-3", *second)
 
-    result = cli(db_path, "episodes", "drop", "k", "2")
-    assert result.exit_code == 0, result.stderr
-    assert result.stdout == "Dropped episode 2 of k: Avoid: 2 moulds, goal, 1 scaffold\n"
-    assert memory(live_store, "k") == memory(live_store, "only-1-and-3")
-    assert shown(db_path, "k") == shown(db_path, "only-1-and-3")
+        result = cli(db_path, "episodes", "drop", "k", "2")
+        assert result.exit_code == 0, result.stderr
+        assert result.stdout == "Dropped episode 2 of k: Avoid: 2 moulds, goal, 1 scaffold\n"
+        assert memory(live_store, "k") == memory(copies, "only-1-and-3")
+    assert shown(db_path, "k") == shown(copy_db, "only-1-and-3")
     assert shown(db_path, "k")["size"] == 4 + 3
     assert [e["retracted"] for e in listed(db_path, "k")] == ["no", "yes", "no"]
     sound(db_path, "k")

@@ -441,3 +441,25 @@ def test_replay_and_check_compare_each_world_checkpoint_with_the_replayed_world(
             "/pose[0]")
         assert any("differs from the regenerated world" in p
                    for p in check_database(store).problems)
+
+
+def test_an_undo_through_the_live_session_stores_what_the_undo_command_stores(
+    store: EventStore
+) -> None:
+    from robota_teach.app import episodes
+
+    for name in ("live", "cli"):
+        new_khepera(store, name)
+    live = KheperaLive.open(store, "live")
+    script = khepera_script()[:9]
+    for act in script:
+        act(live)
+        act(Commands(store, "cli"))
+    episodes.undo(store, "live", append=live.append_bookkeeping)
+    episodes.undo(store, "cli")
+    assert live.hierarchy.competences["Avoid"].goals == 0  # the goal was taken back
+    for act in khepera_script()[9:11]:
+        act(live)
+        act(Commands(store, "cli"))
+    assert rows(store, "live")[1:] == rows(store, "cli")[1:]
+    assert replay(store, "live").ok and check_database(store).ok

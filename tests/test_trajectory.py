@@ -116,7 +116,7 @@ def test_replay_verify_passes_on_a_run_and_names_a_tampered_chunk(taught: Path) 
     run = json.loads(ok(taught, "run", "k1", "--steps", "300", "--seed", "2", "--json"))["run"]
     report = json.loads(ok(taught, "replay", run, "--verify", "--json"))
     assert report == {"session": run, "events": 5, "regenerated": 5, "ok": True,
-                      "divergence": None, "memory": None}
+                      "divergence": None, "memory": None, "world": None}
     chunk = stream_of(taught, run)[2]
     assert chunk.event_type == "TrajectoryRecorded"
     payload = json.loads(encode(chunk.event))

@@ -41,6 +41,7 @@ class LiveSession:
         self.version = 0
         self.notes: list[str] = []  # what resuming met (a damaged checkpoint, ...)
         self._since_checkpoint = 0
+        self._last_tick = 0  # of the session's last event: bookkeeping is stamped with it
         self._stale = True
         self._busy = False
         self.projections.note_session(info.name, info.robot, info.kind)
@@ -83,11 +84,13 @@ class LiveSession:
             else:
                 last = tail[-1] if tail else None
                 self.version = last.version if last else checkpoint.version
+                self._last_tick = last.tick if last else checkpoint.tick
                 self._since_checkpoint = len(tail)
                 return world, last.position if last else checkpoint.position
         stream = self.store.read_stream(self.name)
         world = from_start(stream)
         self.version = self._since_checkpoint = stream[-1].version
+        self._last_tick = stream[-1].tick
         return world, stream[-1].position
 
     def sync(self) -> list[StoredEvent]:
@@ -102,7 +105,7 @@ class LiveSession:
             except Exception:
                 self._stale = True
                 raise
-            self.version = new[-1].version
+            self.version, self._last_tick = new[-1].version, new[-1].tick
             self._since_checkpoint += len(new)
         return new
 
@@ -132,7 +135,7 @@ class LiveSession:
             else:
                 with self.projections.prefolded(self.name, target):
                     stored = self.store.append(self.name, events, expected_version=self.version)
-        self.version = stored[-1].version
+        self.version, self._last_tick = stored[-1].version, stored[-1].tick
         self._since_checkpoint = 0 if written else self._since_checkpoint + len(stored)
         self._after_commit()
         return stored
@@ -152,11 +155,16 @@ class LiveSession:
 
     def append_bookkeeping(self, events: Sequence[DomainEvent]) -> list[StoredEvent]:
         """Append retractions or restores (``EventsRetracted``, ``RetractionRestored``) through
-        this session, so its memory sees them at once. The caller validates them first."""
+        this session, so its memory sees them at once. The caller validates them first. They
+        are stamped with the tick of the session's last event, as ``app.episodes`` does."""
         for event in events:
             if not isinstance(event, BOOKKEEPING):
                 raise ValidationError(f"{type(event).__name__} is not a retraction or restore")
-        return list(self._guarded(lambda: self._commit(list(events))))
+
+        def commit() -> list[StoredEvent]:
+            return self._commit([NewEvent(e, self._last_tick) for e in events])
+
+        return list(self._guarded(commit))
 
     # ---- for subclasses ----------------------------------------------------------------------
 

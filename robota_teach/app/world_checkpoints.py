@@ -25,7 +25,7 @@ import hashlib
 import json
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from robota_teach.core.errors import RobotaTeachError
@@ -52,6 +52,7 @@ class WorldCheckpoint:
     version: int
     event: str
     world: dict[str, Any]
+    tick: int = 0  # the tick of the event it follows (known once that event was read)
 
 
 def checkpoint_name(session: str) -> str:
@@ -102,7 +103,7 @@ def latest(store: EventStore, session: str) -> tuple[WorldCheckpoint, list[Store
     checkpoint = decode(*row)
     events = list(store.read_all(stream=session, after=checkpoint.position - 1))
     check_event(checkpoint, events[0] if events else None)
-    return checkpoint, events[1:]
+    return replace(checkpoint, tick=events[0].tick), events[1:]
 
 
 def check_event(checkpoint: WorldCheckpoint, stored: StoredEvent | None) -> None:
