@@ -58,6 +58,7 @@ def drive(db: Path, session: str, steps: Sequence[Step], *, size: tuple[int, int
                         outcome = step(app)
                         if outcome is not None:
                             await outcome
+                        await pilot.pause()
                 await pilot.pause()
                 svg = app.export_screenshot() if screenshot is not None else None
             return svg
@@ -65,6 +66,15 @@ def drive(db: Path, session: str, steps: Sequence[Step], *, size: tuple[int, int
             store.close()
 
     return asyncio.run(scenario())
+
+
+async def settled(app: Any) -> None:
+    """Wait until a watched execution waits for its next step, or has ended and been shown."""
+    stepper = getattr(app.screen, "stepper", None)
+    if stepper is not None:
+        assert await asyncio.to_thread(stepper.wait_idle, 60.0), "the execution hung"
+        if stepper.finished:
+            await app.workers.wait_for_complete()
 
 
 def rows(db: Path, session: str) -> list[tuple[int, str, int, str, int]]:

@@ -3,13 +3,14 @@ events stored are those of the same acts given as CLI commands, byte for byte.""
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
 import pytest
 
 from robota_teach.console.khepera_screen import KheperaScreen
-from tests.console_helpers import choose, drive, form, ok, rows, verified
+from tests.console_helpers import choose, drive, form, ok, rows, settled, verified
 
 pytest.importorskip("textual")
 
@@ -83,8 +84,8 @@ def test_the_screen_shows_pose_features_hierarchy_and_the_events_just_stored(
         seen["pose"] = f"{pose.x:.1f} {pose.y:.1f} {math.degrees(pose.heading):.0f}"
 
     drive(db, "k1", ["l", *form("task", "Avoid"), "up", "left", look])
-    assert seen["status"].startswith("k1 TRAIN Avoid (task) tick 6 discrete")
-    assert f"x {seen['pose'].split()[0]:>5}" in seen["status"]
+    x, y, heading = seen["pose"].split()
+    assert seen["status"].startswith(f"k1 TRAIN Avoid (task) tick 6 x {x} y {y} {heading}°")
     assert "Avoid task 2 rows k=" in seen["hierarchy"]
     assert "repulsive_force" in seen["state"] and "resistivity" in seen["state"]
     log_lines = seen["log"].splitlines()
@@ -108,4 +109,67 @@ def test_driving_into_a_box_warns_of_the_collision(tmp_path: Path) -> None:
     ok(db, "scaffold", "k1", "robot-move", "--x", "14", "--y", "22", "--heading-deg", "-90")
     messages: list[str] = []
     drive(db, "k1", ["up"] * 2 + [lambda app: messages.append(str(app.screen.message))])
-    assert messages[0].startswith("collision")
+    assert messages[0].startswith("blocked: 1 of 1 step(s) could not be made (forward)")
+
+
+TAUGHT = [("scaffold", "k1", "robot-move", "--x", "30", "--y", "30", "--heading-deg", "180"),
+          ("learn", "k1", "start", "--level", "task", "--label", "Avoid"),
+          ("mould", "k1", "turn_left", "--times", "4"), ("goal", "k1"), ("learn", "k1", "stop"),
+          ("learn", "k1", "start", "--level", "behaviour", "--label", "Wander"),
+          ("mould", "k1", "forward", "--times", "3"), ("mould", "k1", "Avoid"),
+          ("learn", "k1", "stop")]
+
+
+def test_an_execution_run_to_its_end_stores_what_the_command_stores(tmp_path: Path) -> None:
+    by_keys, by_commands = tmp_path / "keys.db", tmp_path / "commands.db"
+    for db in (by_keys, by_commands):
+        ok(db, *NEW)
+        for command in TAUGHT:
+            ok(db, *command)
+    drive(by_keys, "k1", ["x", *choose(1), settled, "space", settled])  # Wander: 400 steps
+    ok(by_commands, "mould", "k1", "Wander")
+    assert rows(by_keys, "k1") == rows(by_commands, "k1")
+    assert rows(by_keys, "k1")[-1][1] == "CompetenceExecuted"
+    verified(by_keys, "k1")
+
+
+def test_an_execution_watched_step_by_step_and_stopped_keeps_the_steps_run(
+        tmp_path: Path) -> None:
+    db = tmp_path / "k.db"
+    ok(db, *NEW)
+    for command in TAUGHT:
+        ok(db, *command)
+    seen: list[str] = []
+
+    def look(app) -> None:  # noqa: ANN001
+        seen.append(str(app.screen.status_text()).splitlines()[0])
+
+    drive(db, "k1", ["x", *choose(1), settled, look, "full_stop", settled, "full_stop",
+                     settled, look, "up", look, "escape", settled, look])
+    assert seen[0].startswith("k1 EXECUTE PAUSED Wander step 1 ")
+    assert seen[1].startswith("k1 EXECUTE PAUSED Wander step 3 ")
+    assert seen[2] == seen[1]  # a moulding key while executing is refused
+    assert seen[3].startswith("k1 INTERMEDIATE tick")
+    last = rows(db, "k1")[-1]
+    assert last[1] == "CompetenceExecuted"
+    executed = json.loads(last[3])
+    assert executed["stopped"] is True and len(executed["executed"]) == 3
+    verified(db, "k1")
+
+
+def test_undo_retracts_the_last_acts_as_the_undo_command_does(tmp_path: Path) -> None:
+    pytest.importorskip("robota_teach.app.episodes")
+    by_keys, by_commands = tmp_path / "keys.db", tmp_path / "commands.db"
+    for db in (by_keys, by_commands):
+        ok(db, *NEW)
+    seen: list[str] = []
+    drive(by_keys, "k1", ["l", *form("task", "Avoid"), "left", "left", "left", "u", "u",
+                          lambda app: seen.append(str(app.screen.query_one("#hierarchy")
+                                                      .render()))])
+    for command in [("learn", "k1", "start", "--level", "task", "--label", "Avoid"),
+                    *[("mould", "k1", "turn_left")] * 3, ("undo", "k1"), ("undo", "k1")]:
+        ok(by_commands, *command)
+    assert rows(by_keys, "k1") == rows(by_commands, "k1")
+    assert [r[1] for r in rows(by_keys, "k1")][-2:] == ["EventsRetracted"] * 2
+    assert "Avoid task 1 rows" in seen[0]  # the memory left the two undone moulds out
+    verified(by_keys, "k1")

@@ -96,3 +96,17 @@ def test_the_screen_shows_the_doll_and_what_the_network_learned(tmp_path: Path) 
     assert "newest connections" in seen["drama"]
     assert "key:3→" in seen["drama"] or "→key:3" in seen["drama"]
     assert "key 3 → " in seen["drama"]
+
+
+def test_undo_retracts_the_last_act_as_the_undo_command_does(tmp_path: Path) -> None:
+    pytest.importorskip("robota_teach.app.episodes")
+    by_keys, by_commands = tmp_path / "keys.db", tmp_path / "commands.db"
+    for db in (by_keys, by_commands):
+        ok(db, *NEW)
+    drive(by_keys, "d1", ["3", "full_stop", "a", "u"])
+    for command in [("press", "d1", "3"), ("wait", "d1", "1"), ("show", "d1", "hand-left"),
+                    ("undo", "d1")]:
+        ok(by_commands, *command)
+    assert rows(by_keys, "d1") == rows(by_commands, "d1")
+    assert rows(by_keys, "d1")[-1][1] == "EventsRetracted"
+    verified(by_keys, "d1")

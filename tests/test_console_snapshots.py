@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.console_helpers import choose, drive, form, ok
+from tests.console_helpers import Step, choose, drive, form, ok, settled
 
 pytest.importorskip("textual")
 
@@ -21,22 +21,28 @@ UPDATE = os.environ.get("ROBOTA_TEACH_UPDATE_SNAPSHOTS") == "1"
 
 AVOID = ["m", *choose(4), *form("30", "30", "180"), "l", *form("task", "Avoid"),
          "up", "up", "left", "left", "left"]
+OBSTACLE_ROOM = ("session", "new", "k1", "--robot", "khepera", "--world", "obstacle-room",
+                 "--seed", "3")
+WANDER = [("scaffold", "k1", "robot-move", "--x", "30", "--y", "30", "--heading-deg", "180"),
+          ("learn", "k1", "start", "--level", "task", "--label", "Avoid"),
+          ("mould", "k1", "turn_left", "--times", "4"), ("goal", "k1"), ("learn", "k1", "stop"),
+          ("learn", "k1", "start", "--level", "behaviour", "--label", "Wander"),
+          ("mould", "k1", "forward", "--times", "3"), ("mould", "k1", "Avoid"),
+          ("learn", "k1", "stop")]
 
-SCENARIOS: dict[str, tuple[tuple[str, ...], list[str]]] = {
-    "console-khepera": (
-        ("session", "new", "k1", "--robot", "khepera", "--world", "obstacle-room", "--seed",
-         "3"),
-        [*AVOID, "g", "e"]),
-    "console-khepera-learn": (
-        ("session", "new", "k1", "--robot", "khepera", "--world", "obstacle-room", "--seed",
-         "3"),
-        ["l", "tab", "A", "v", "o", "i", "d"]),
+# name: (session, the commands that set it up, the keys pressed in the console)
+SCENARIOS: dict[str, tuple[str, list[tuple[str, ...]], list[Step]]] = {
+    "console-khepera": ("k1", [OBSTACLE_ROOM], [*AVOID, "g", "e"]),
+    "console-khepera-learn": ("k1", [OBSTACLE_ROOM], ["l", "tab", "A", "v", "o", "i", "d"]),
+    "console-khepera-execute": ("k1", [OBSTACLE_ROOM, *WANDER], [
+        "x", *choose(1), settled, *["full_stop", settled] * 11]),
     "console-khepera-tidy": (
-        ("session", "new", "t1", "--robot", "khepera", "--world", "tidy-small", "--seed", "1"),
+        "t1", [("session", "new", "t1", "--robot", "khepera", "--world", "tidy-small", "--seed",
+                "1")],
         ["l", *form("task", "Fetch"), "f", "o", "m", *choose(4), *form("18", "23", "-90"),
          "c", "r", "up", "up", "t", "left"]),
     "console-robota": (
-        ("session", "new", "d1", "--robot", "robota", "--seed", "1"),
+        "d1", [("session", "new", "d1", "--robot", "robota", "--seed", "1")],
         ["r", *form("2", "hello"), "a", "full_stop", "full_stop", "2", "full_stop",
          "full_stop", "full_stop", "full_stop"]),
 }
@@ -44,10 +50,11 @@ SCENARIOS: dict[str, tuple[tuple[str, ...], list[str]]] = {
 
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_screen_looks_as_in_the_docs(name: str, tmp_path: Path) -> None:
-    new, keys = SCENARIOS[name]
+    session, commands, keys = SCENARIOS[name]
     db = tmp_path / "snap.db"
-    ok(db, *new)
-    svg = drive(db, new[2], keys, screenshot=tmp_path / f"{name}.svg")
+    for command in commands:
+        ok(db, *command)
+    svg = drive(db, session, keys, screenshot=tmp_path / f"{name}.svg")
     assert svg is not None
     expected = IMAGES / f"{name}.svg"
     if UPDATE:

@@ -11,7 +11,8 @@ from robota_teach.storage.store import EventStore
 
 
 class TeachApp(App[None]):
-    """``realtime`` runs the Robota doll's clock at its real tick; tests drive time instead."""
+    """``realtime`` runs the doll's clock and watched executions at the robots' real tick;
+    tests drive time and steps explicitly instead."""
 
     TITLE = "robota-teach"
     CSS = DIALOG_CSS
@@ -38,7 +39,7 @@ class TeachApp(App[None]):
         if self.robot == "khepera":
             from robota_teach.console.khepera_screen import KheperaScreen
 
-            return KheperaScreen(self.teaching)  # type: ignore[arg-type]
+            return KheperaScreen(self.teaching, self.realtime)  # type: ignore[arg-type]
         from robota_teach.console.robota_screen import RobotaScreen
 
         return RobotaScreen(self.teaching, self.realtime)  # type: ignore[arg-type]

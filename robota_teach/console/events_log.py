@@ -49,7 +49,10 @@ def event_line(stored: StoredEvent) -> Text:
 def _details(payload: dict[str, Any]) -> str:
     parts = []
     for key, value in payload.items():
-        if key in _HIDDEN or value in ((), [], {}, None, ""):
+        if key in _HIDDEN or value in ((), [], {}, None, "") or value is False:
+            continue
+        if value is True:
+            parts.append(key)
             continue
         if key == "executed" and isinstance(value, list | tuple):
             parts.append(f"ran {len(value)}")

@@ -15,10 +15,14 @@ from textual.containers import Horizontal
 from textual.screen import Screen
 from textual.widget import Widget
 from textual.widgets import Footer, Static
+from textual.worker import Worker, WorkerState
 
+from robota_teach.app.live import ExecutionStep
+from robota_teach.app.live_khepera import hierarchy_summary
 from robota_teach.console import khepera_view as view
 from robota_teach.console.dialogs import ChoiceDialog, FormDialog, HelpDialog
 from robota_teach.console.events_log import EventLog, stored_message
+from robota_teach.console.stepper import Stepper
 from robota_teach.console.teaching import ActResult, KheperaTeaching
 from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.khepera.competences import PRIMITIVES
@@ -39,10 +43,15 @@ LEGEND = [
     ("g", "goal: this state is the task's goal"),
     ("n", "negative example: wrong action, correction"),
     ("k", "mould a learned competence"),
+    ("x", "execute a competence, step by step"),
+    ("space / . / Esc", "execution: pause or run / one step / stop"),
     ("m", "scaffold: objects, lamp, robot, containers"),
     ("?", "this legend"),
     ("q", "quit (every act is already stored)"),
 ]
+
+EXECUTION_PACE = 0.05
+"""Seconds between two primitives of a watched execution (one Khepera tick)."""
 
 SCAFFOLDS = [
     ("object-place", "place an object"),
@@ -56,7 +65,8 @@ SCAFFOLDS = [
 
 CSS = """
 KheperaScreen { layout: vertical; }
-#status { height: 2; background: $boost; padding: 0 1; }
+#status { height: 2; background: $boost; padding: 0 1; text-wrap: nowrap;
+          text-overflow: ellipsis; }
 #top { height: 14; }
 #arena { width: 1fr; }
 #state { width: 30; border: round $secondary; padding: 0 1; }
@@ -95,14 +105,22 @@ class KheperaScreen(Screen[None]):
         Binding("n", "negative", "negative", show=False),
         Binding("k", "mould_competence", "competence", show=False),
         Binding("m", "scaffold", "scaffold"),
+        Binding("x", "execute", "execute"),
+        Binding("space", "pause", "pause", show=False),
+        Binding("full_stop", "step", "step", show=False),
+        Binding("escape", "stop", "stop", show=False),
         Binding("u", "undo", "undo", show=False),
         Binding("question_mark", "help", "keys"),
         Binding("q", "quit", "quit"),
     ]
 
-    def __init__(self, teaching: KheperaTeaching) -> None:
+    def __init__(self, teaching: KheperaTeaching, realtime: bool = True) -> None:
         super().__init__()
         self.teaching = teaching
+        self.realtime = realtime
+        self.stepper: Stepper | None = None  # while a competence executes
+        self.executing = ""
+        self.executed = 0  # primitives it has run
         self.trace: list[Pose] = [teaching.sim.pose]
         self.continuous = False
         self.changed: set[str] = set()
@@ -134,19 +152,26 @@ class KheperaScreen(Screen[None]):
         readings = t.sim.sensors()
         self.query_one("#state", Static).update(
             view.draw_state(t.state, self.changed, readings["ir_proximity"]))
-        self.query_one("#hierarchy", Static).update(view.draw_hierarchy(t.hierarchy))
+        self.query_one("#hierarchy", Static).update(
+            view.draw_hierarchy(hierarchy_summary(t.hierarchy, weights=2)))
         self.query_one("#arena", ArenaView).refresh()
 
     def status_text(self) -> Text:
         t, h = self.teaching, self.teaching.hierarchy
         mode = "TRAIN" if h.active else "INTERMEDIATE"
-        line = Text()
+        if self.stepper is not None:
+            mode = "EXECUTE PAUSED" if self.stepper.paused else "EXECUTE"
+        line = Text(no_wrap=True, overflow="ellipsis")
         line.append(f"{t.name} ", "bold")
-        line.append(f"{mode} ", "bold green" if h.active else "bold cyan")
-        if h.active:
+        line.append(f"{mode} ", "bold magenta" if self.stepper else
+                    "bold green" if h.active else "bold cyan")
+        if self.stepper is not None:
+            line.append(f"{self.executing} step {self.executed} ")
+        elif h.active:
             line.append(f"{h.active} ({h.active_level}) ")
         line.append(f"tick {t.sim.tick} ", "grey70")
-        line.append("continuous " if self.continuous else "discrete ", "grey70")
+        if self.continuous:
+            line.append("continuous ", "bold yellow")
         line.append(view.pose_line(t.sim.pose), "grey70")
         line.append("\n")
         sensors = t.sim.sensors()
@@ -159,13 +184,24 @@ class KheperaScreen(Screen[None]):
     # ---- carrying out acts ------------------------------------------------------------------
     def act(self, call: Callable[[], ActResult]) -> ActResult | None:
         """Run one act; show what it stored, or the error (nothing stored then)."""
+        if self.stepper is not None:
+            self.message = Text(f"executing {self.executing}: Esc stops it first", "yellow")
+            self.refresh_panels()
+            return None
         try:
             result = call()
         except RobotaTeachError as exc:
-            self.message = Text(f"Error: {exc}", "bold red")
-            self.changed = set()
-            self.refresh_panels()
+            self.show_error(exc)
             return None
+        self.show_result(result)
+        return result
+
+    def show_error(self, exc: BaseException) -> None:
+        self.message = Text(f"Error: {exc}", "bold red")
+        self.changed = set()
+        self.refresh_panels()
+
+    def show_result(self, result: ActResult) -> None:
         log = self.query_one("#log", EventLog)
         for stored in result.stored:
             log.add(stored)
@@ -176,7 +212,6 @@ class KheperaScreen(Screen[None]):
         else:
             self.message = stored_message(result)
         self.refresh_panels()
-        return result
 
     def action_mould(self, action: str) -> None:
         self.act(lambda: self.teaching.mould(action, self.continuous))
@@ -250,14 +285,98 @@ class KheperaScreen(Screen[None]):
         self.app.push_screen(FormDialog(f"scaffold {change}", fields), apply)
 
     def action_undo(self) -> None:
-        self.message = Text("undo is not available yet", "yellow")
+        self.message = Text("undo is not available yet", "yellow")  # UNDO: episodes.undo
         self.refresh_panels()
+
+    # ---- executing a competence step by step ------------------------------------------------
+    def action_execute(self) -> None:
+        learned = [a for a in self.teaching.hierarchy.actions() if a not in PRIMITIVES]
+        if self.stepper is not None:
+            return
+        if not learned:
+            self.message = Text("nothing learned yet to execute", "yellow")
+            self.refresh_panels()
+            return
+
+        def start(choice: str | None) -> None:
+            if choice:
+                self.start_execution(choice)
+
+        self.app.push_screen(ChoiceDialog("execute, step by step", [(a, a) for a in learned],
+                                          hint="space: pause/run  .: one step  Esc: stop"),
+                             start)
+
+    def start_execution(self, action: str) -> None:
+        """Run ``action`` in a worker thread, one primitive at a time (paused in tests)."""
+        self.stepper = Stepper(paused=not self.realtime,
+                               pace=EXECUTION_PACE if self.realtime else 0.0)
+        self.executing, self.executed = action, 0
+        self.message = Text("space: pause/run  .: one step  Esc: stop", "grey70")
+        self.refresh_panels()
+        continuous, stepper = self.continuous, self.stepper
+
+        def execute() -> ActResult:
+            try:
+                return self.teaching.execute(action, continuous, self._watch)
+            finally:
+                stepper.finish()
+
+        self.run_worker(execute, thread=True, exclusive=True, group="execute")
+
+    def _watch(self, step: ExecutionStep) -> bool:
+        """After each primitive (in the worker thread): show it, then wait for the stepper."""
+        stepper = self.stepper
+        assert stepper is not None
+        self.app.call_from_thread(self._show_step, step)
+        return stepper.proceed()
+
+    def _show_step(self, step: ExecutionStep) -> None:
+        self.executed = step.index
+        self.trace.append(Pose(step.pose.x, step.pose.y, step.pose.heading))
+        chain = " > ".join(step.chain)
+        self.message = Text(f"{chain}" + ("  blocked" if step.collided else ""),
+                            "bold red" if step.collided else "magenta")
+        self.changed = set()
+        self.refresh_panels()
+
+    def on_worker_state_changed(self, event: Worker.StateChanged) -> None:
+        if event.worker.group != "execute" or event.state not in (
+                WorkerState.SUCCESS, WorkerState.ERROR):
+            return
+        self.stepper = None
+        result = event.worker.result
+        if event.state == WorkerState.SUCCESS and isinstance(result, ActResult):
+            self.show_result(result)
+        else:
+            self.show_error(event.worker.error or RuntimeError("the execution failed"))
+
+    def action_pause(self) -> None:
+        if self.stepper is not None:
+            self.stepper.toggle_pause()
+            self.refresh_panels()
+
+    def action_step(self) -> None:
+        if self.stepper is not None:
+            self.stepper.step()
+
+    def action_stop(self) -> None:
+        if self.stepper is not None:
+            self.stepper.stop()
 
     def action_help(self) -> None:
         self.app.push_screen(HelpDialog("Khepera keys", LEGEND))
 
     def action_quit(self) -> None:
+        self.stop_execution()
         self.app.exit()
+
+    def on_unmount(self) -> None:
+        self.stop_execution()
+
+    def stop_execution(self) -> None:
+        """An execution cut short by quitting is stored with the steps it ran (stopped)."""
+        if self.stepper is not None:
+            self.stepper.stop()
 
 
 def scaffold_fields(change: str | None, teaching: KheperaTeaching

@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from rich.text import Text
 
 from robota_teach.core.khepera.competences import GOAL_LABEL, STATE_FEATURES
-from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.sim.khepera import Pose, WorldSpec
 from robota_teach.sim.khepera import body as B
 
@@ -148,7 +148,7 @@ def gripper_line(spec: WorldSpec, arm_up: bool, gripper_open: bool) -> str:
 
 
 def pose_line(pose: Pose) -> str:
-    return f"x {pose.x:5.1f} y {pose.y:5.1f} heading {math.degrees(pose.heading):4.0f}°"
+    return f"x {pose.x:.1f} y {pose.y:.1f} {math.degrees(pose.heading):.0f}°"
 
 
 def format_feature(value: float) -> str:
@@ -174,38 +174,32 @@ def draw_state(state: Sequence[float], changed: set[str], ir: Sequence[int]) -> 
     return out
 
 
-def changed_features(before: Sequence[float], after: Sequence[float]) -> list[str]:
-    return [name for name, a, b in zip(STATE_FEATURES, before, after, strict=True) if a != b]
+def draw_hierarchy(summary: dict[str, Any]) -> Text:
+    """Each competence: level, rows (or steps), k and its most informative features.
 
-
-def draw_hierarchy(h: Hierarchy, top_weights: int = 2) -> Text:
-    """Each competence: level, rows (or steps), k and its most informative features."""
+    ``summary`` is the live session's hierarchy summary (``hierarchy_summary``)."""
     out = Text(no_wrap=True, overflow="ellipsis")
-    if not h.competences:
+    competences = summary["competences"]
+    if not competences:
         out.append("nothing learned yet", "grey50")
         return out
-    for label, comp in sorted(h.competences.items()):
-        marker = "▶ " if label == h.active else ("★ " if label == h.top else "  ")
+    for comp in competences:
+        label = comp["label"]
+        marker = "▶ " if label == summary["active"] else ("★ " if label == summary["top"]
+                                                         else "  ")
         out.append(marker, "bold green")
         out.append(label, "bold")
-        out.append(f" {comp.level}", "cyan")
-        if comp.level == "sequence":
-            out.append(f" {len(comp.steps)} steps: {' '.join(comp.steps)}"[:60] + "\n")
+        out.append(f" {comp['level']}", "cyan")
+        if comp["level"] == "sequence":
+            out.append(f" {len(comp['steps'])} steps: {' '.join(comp['steps'])}\n")
             continue
-        table = h.tables.get(label)
-        rows = len(table) if table is not None else comp.rows
-        k = table.effective_k() if table is not None and rows else "-"
-        out.append(f" {rows} rows k={k}")
-        if comp.goals:
-            out.append(f" {comp.goals} {GOAL_LABEL}")
+        out.append(f" {comp['rows']} rows k={comp.get('k', '-')}")
+        if comp["goals"]:
+            out.append(f" {comp['goals']} {GOAL_LABEL}")
         out.append("\n")
-        if table is not None and rows:
-            out.append("  " + top_features(table.feature_weights().tolist(), top_weights) + "\n",
-                       "grey70")
+        weights = comp.get("top_weights") or []
+        if weights:
+            out.append("  " + " ".join(f"{w['feature']} {w['weight']:.2f}" for w in weights)
+                       + "\n", "grey70")
     out.rstrip()
     return out
-
-
-def top_features(weights: Sequence[float], n: int) -> str:
-    ranked = sorted(zip(STATE_FEATURES, weights, strict=True), key=lambda p: (-p[1], p[0]))
-    return " ".join(f"{name} {weight:.2f}" for name, weight in ranked[:n])

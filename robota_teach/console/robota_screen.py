@@ -49,7 +49,8 @@ LEGEND = [
 
 CSS = """
 RobotaScreen { layout: vertical; }
-#status { height: 1; background: $boost; padding: 0 1; }
+#status { height: 1; background: $boost; padding: 0 1; text-wrap: nowrap;
+          text-overflow: ellipsis; }
 #top { height: 14; }
 #doll-panel { width: 36; border: round $secondary; padding: 0 1; }
 #body { height: 9; }
@@ -88,7 +89,6 @@ class RobotaScreen(Screen[None]):
         self.running = realtime
         self.pending = 0
         self.connection_watch = view.ConnectionWatch()
-        self.connection_watch.update(teaching.world.net.connections(), teaching.clock)
         self.message = Text("Press ? for the keys.", "grey70")
 
     def compose(self) -> ComposeResult:
@@ -123,8 +123,10 @@ class RobotaScreen(Screen[None]):
         self.query_one("#senses", Static).update(view.draw_senses(bit, posture))
         self.query_one("#keyboard", Static).update(
             view.draw_keyboard(bit, t.keys, t.world.body.slots))
-        self.query_one("#drama", Static).update(view.draw_drama(t.world.net, self.connection_watch,
-                                                                t.keys))
+        learned = t.learned_network()
+        self.connection_watch.update(learned.connections(), t.clock)
+        self.query_one("#drama", Static).update(
+            view.draw_drama(t.world.net, learned, self.connection_watch, t.keys))
 
     def status_text(self) -> Text:
         t = self.teaching
@@ -171,7 +173,6 @@ class RobotaScreen(Screen[None]):
         log = self.query_one("#log", EventLog)
         for stored in result.stored:
             log.add(stored)
-        self.connection_watch.update(self.teaching.world.net.connections(), self.teaching.clock)
         if not result.what.startswith("wait"):
             self.message = stored_message(result)
         self.refresh_panels()
@@ -217,7 +218,7 @@ class RobotaScreen(Screen[None]):
         self.act(lambda: self.teaching.wait(ticks))
 
     def action_undo(self) -> None:
-        self.message = Text("undo is not available yet", "yellow")
+        self.message = Text("undo is not available yet", "yellow")  # UNDO: episodes.undo
         self.refresh_panels()
 
     def action_help(self) -> None:

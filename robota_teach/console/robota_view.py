@@ -109,10 +109,10 @@ class ConnectionWatch:
     changed_at: dict[tuple[str, str], int] = field(default_factory=dict)
 
     def update(self, connections: Sequence[Any], clock: int) -> None:
-        for c in connections:
-            if c.fixed:
-                continue
-            key, value = (c.src, c.dst), (c.tp, c.cf, c.delay)
+        learned = {(c.src, c.dst): (c.tp, c.cf, c.delay) for c in connections if not c.fixed}
+        for key in set(self.seen) - set(learned):  # gone (an act undone, an erase)
+            del self.seen[key], self.changed_at[key]
+        for key, value in learned.items():
             if self.seen.get(key) != value:
                 self.seen[key] = value
                 self.changed_at[key] = clock
@@ -122,11 +122,13 @@ class ConnectionWatch:
         return [(src, dst, *self.seen[(src, dst)], at) for (src, dst), at in order[:count]]
 
 
-def draw_drama(net: Any, watch: ConnectionWatch, keys: int, rows: int = 4) -> Text:
-    """Active units, the newest connections (delay, confidence), and each key's retrieval."""
+def draw_drama(doll: Any, learned: Any, watch: ConnectionWatch, keys: int, rows: int = 4
+               ) -> Text:
+    """The doll's active units; the newest connections (delay, confidence) and each key's
+    retrieval in the ``learned`` network."""
     out = Text(no_wrap=True, overflow="ellipsis")
     out.append("active ", "bold")
-    active = [(net.units[i], net.activation(i)) for i in net.active_units()]
+    active = [(doll.units[i], doll.activation(i)) for i in doll.active_units()]
     if active:
         out.append(" ".join(f"{unit} {y:.2f}" for unit, y in active[:6]))
     else:
@@ -141,7 +143,7 @@ def draw_drama(net: Any, watch: ConnectionWatch, keys: int, rows: int = 4) -> Te
     out.append("\na key would retrieve now", "bold")
     shown = 0
     for key in range(1, keys + 1):
-        fired = net.retrieve([f"key:{key}"])
+        fired = learned.retrieve([f"key:{key}"])
         if not fired:
             continue
         if shown == MAX_RETRIEVE_KEYS:
@@ -149,7 +151,7 @@ def draw_drama(net: Any, watch: ConnectionWatch, keys: int, rows: int = 4) -> Te
             break
         shown += 1
         out.append(f"\n key {key} → ")
-        out.append(" ".join(f"{net.units[u]}+{t}" for t, u in fired[:5]), "green")
+        out.append(" ".join(f"{learned.units[u]}+{t}" for t, u in fired[:5]), "green")
     if not shown:
         out.append("\n nothing yet", "grey50")
     return out

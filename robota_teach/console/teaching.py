@@ -1,16 +1,19 @@
-"""The console's hold on a teaching session: one object per robot that acts and reports.
+"""The console's hold on a teaching session: the live session, and what each act stored.
 
-Every act goes through the application layer (the functions the CLI commands call), so the
-events a key press stores are the events the matching command would store. Each act is
-appended before it returns: an act the screen shows is in the database.
+The console keeps one in-process live session (``app.live``) open: a key press is one act,
+appended before the act returns, with the very events the matching command appends (the
+commands go through the same live session). An act that is refused stores nothing; the live
+session then rebuilds itself from the store before the screen reads it again.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from robota_teach.app.live import KheperaLive, RobotaLive, open_live
+from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.events import StoredEvent
 from robota_teach.storage.store import EventStore
 
@@ -25,122 +28,130 @@ class ActResult:
     changed: list[str] = field(default_factory=list)
 
 
-class KheperaTeaching:
-    """A Khepera session open in the console."""
+class Teaching:
+    """A session open in the console (either robot)."""
 
     def __init__(self, store: EventStore, session: str) -> None:
-        from robota_teach.app import khepera
+        self.store, self.name = store, session
+        self.live: Any = open_live(store, session)
 
-        self.store, self.name, self._app = store, session, khepera
-        self._reload()
+    @property
+    def version(self) -> int:
+        return int(self.live.version)
 
-    def _reload(self) -> None:
-        self.session = self._app.open_session(self.store, self.name)
-        self.version = self.session.version
+    def recent(self, count: int) -> list[StoredEvent]:
+        return self.store.read_stream(self.name, after_version=max(0, self.version - count))
 
-    # ---- what the screen reads -------------------------------------------------------------
+    def _stored(self, infos: Sequence[Any]) -> list[StoredEvent]:
+        """The events an act appended, read back with their payloads (for the log)."""
+        if not infos:
+            return []
+        return self.store.read_stream(self.name, after_version=infos[0].version - 1,
+                                      until_version=infos[-1].version)
+
+    def run(self, call: Callable[[], Any]) -> Any:
+        """Carry out one act; after a refused one, bring the live session back in step."""
+        try:
+            return call()
+        except RobotaTeachError:
+            self.live.sync()
+            raise
+
+    def undo(self) -> ActResult:
+        """Retract the last act (a retraction, never a rewrite), through the live session."""
+        from robota_teach.app.episodes import undo
+
+        edit = self.run(lambda: undo(self.store, self.name, append=self.live.append_bookkeeping))
+        act = edit.report.get("act") or {}
+        first, last = act.get("positions", ("?", "?"))
+        return ActResult(f"undo {act.get('act', 'the last act')} (#{first}-#{last})",
+                         list(edit.appended))
+
+
+class KheperaTeaching(Teaching):
+    live: KheperaLive
+
     @property
     def sim(self) -> Any:
-        return self.session.sim
+        return self.live.sim
 
     @property
     def hierarchy(self) -> Any:
-        return self.session.hierarchy
+        return self.live.hierarchy
 
     @property
     def state(self) -> tuple[float, ...]:
-        return tuple(self.session.world.state)
+        return tuple(self.live.state)
 
-    def recent(self, count: int) -> list[StoredEvent]:
-        return self.store.read_stream(self.name, after_version=max(0, self.version - count))
-
-    # ---- acts ------------------------------------------------------------------------------
-    def _act(self, what: str, call: Callable[..., Any], *args: Any) -> ActResult:
-        state, pose, bumps = self.state, self.sim.pose, self.sim.collisions()
-        call(self.store, self.name, *args)
-        stored = self.store.read_stream(self.name, after_version=self.version)
-        self._reload()
-        warnings = []
-        if self.sim.collisions() > bumps:
-            warnings.append("collision: the robot bumped into something")
-        elif _moved_nowhere(what, pose, self.sim.pose):
-            warnings.append("blocked: the robot did not move")
-        from robota_teach.console.khepera_view import changed_features
-
-        return ActResult(what, stored, warnings, changed_features(state, self.state))
+    def _act(self, call: Callable[[], Any]) -> ActResult:
+        act = self.run(call)
+        return ActResult(act.act, self._stored(act.stored), list(act.warnings),
+                         list(act.changed))
 
     def mould(self, action: str, continuous: bool = False) -> ActResult:
-        return self._act(f"mould {action}", self._app.mould, action, 1, continuous)
+        return self._act(lambda: self.live.mould(action, 1, continuous))
 
     def learn_start(self, level: str, label: str) -> ActResult:
-        return self._act(f"learn start {level} {label}", self._app.learn_start, level, label)
+        return self._act(lambda: self.live.learn_start(level, label))
 
     def learn_stop(self) -> ActResult:
-        return self._act("learn stop", self._app.learn_stop)
+        return self._act(self.live.learn_stop)
 
     def goal(self) -> ActResult:
-        return self._act("goal", self._app.goal)
+        return self._act(self.live.goal)
 
     def negative(self, rejected: str, action: str, continuous: bool = False) -> ActResult:
-        return self._act(f"negative {rejected} -> {action}", self._app.negative, rejected,
-                         action, continuous)
+        return self._act(lambda: self.live.negative(rejected, action, continuous))
 
     def scaffold(self, change: str, details: dict[str, Any]) -> ActResult:
-        return self._act(f"scaffold {change}", self._app.scaffold, change, details)
+        return self._act(lambda: self.live.scaffold(change, details))
+
+    def execute(self, action: str, continuous: bool, watch: Callable[[Any], bool]
+                ) -> ActResult:
+        """Run ``action`` step by step; ``watch`` sees each primitive and may stop it."""
+        return self._act(lambda: self.live.execute(action, continuous, watch))
 
 
-def _moved_nowhere(what: str, before: Any, after: Any) -> bool:
-    motions = ("forward", "backward", "turn_left", "turn_right")
-    return what.split(" ")[-1] in motions and before == after
+class RobotaTeaching(Teaching):
+    live: RobotaLive
 
-
-class RobotaTeaching:
-    """A Robota session open in the console; time passes only through :meth:`wait`."""
-
-    def __init__(self, store: EventStore, session: str) -> None:
-        from robota_teach.app import robota
-
-        self.store, self.name, self._app = store, session, robota
-        self._reload()
-
-    def _reload(self) -> None:
-        from robota_teach.sim.robota.world import RobotaWorld
-
-        stream = self.store.read_stream(self.name)
-        self.version = len(stream)
-        self.world = RobotaWorld.replay(stream)
+    @property
+    def world(self) -> Any:
+        return self.live.world
 
     @property
     def clock(self) -> int:
-        return int(self.world.clock)
+        return int(self.live.clock)
 
     @property
     def keys(self) -> int:
-        return int(self.world.keys)
+        return int(self.live.keys)
 
-    def recent(self, count: int) -> list[StoredEvent]:
-        return self.store.read_stream(self.name, after_version=max(0, self.version - count))
+    def learned_network(self) -> Any:
+        """The network as the session's memory has it (undone acts left out), for what the
+        doll learned; the doll's own ``world.net`` saw everything it lived through."""
+        from robota_teach.app.robota_memory import network_of
 
-    def _act(self, what: str, call: Callable[..., Any], *args: Any) -> ActResult:
-        call(self.store, self.name, *args)
-        stored = self.store.read_stream(self.name, after_version=self.version)
-        self._reload()
-        return ActResult(what, stored)
+        return network_of(self.live.projections.live_state(self.name))
+
+    def _act(self, call: Callable[[], Any]) -> ActResult:
+        act = self.run(call)
+        return ActResult(act.act, self._stored(act.stored))
 
     def press(self, key: int) -> ActResult:
-        return self._act(f"press {key}", self._app.press, key)
+        return self._act(lambda: self.live.press(key))
 
     def touch(self, switch: str) -> ActResult:
-        return self._act(f"touch {switch}", self._app.touch, switch)
+        return self._act(lambda: self.live.touch(switch))
 
     def show(self, move: str) -> ActResult:
-        return self._act(f"show {move}", self._app.show, move)
+        return self._act(lambda: self.live.show(move))
 
     def tilt(self) -> ActResult:
-        return self._act("tilt", self._app.tilt, None)
+        return self._act(lambda: self.live.tilt())
 
     def record(self, key: int, text: str) -> ActResult:
-        return self._act(f"record {key}", self._app.record, key, text)
+        return self._act(lambda: self.live.record(key, text))
 
     def wait(self, ticks: int) -> ActResult:
-        return self._act(f"wait {ticks}", self._app.wait, ticks)
+        return self._act(lambda: self.live.wait(ticks))
