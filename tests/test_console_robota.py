@@ -53,7 +53,7 @@ def test_keys_store_the_same_events_as_the_commands_byte_for_byte(tmp_path: Path
 
 def test_the_clock_runs_tick_by_tick_while_the_doll_is_busy_and_waits_are_stored_once(
         tmp_path: Path) -> None:
-    """Time driven explicitly: each call of on_tick is one 50 ms tick of the running clock."""
+    """Time driven explicitly: each call of pass_ticks(1) is one 50 ms tick of the clock."""
     db = tmp_path / "d.db"
     ok(db, *NEW)
 
@@ -63,7 +63,7 @@ def test_the_clock_runs_tick_by_tick_while_the_doll_is_busy_and_waits_are_stored
             assert isinstance(screen, RobotaScreen)
             screen.running = True
             for _ in range(ticks):
-                screen.on_tick()
+                screen.pass_ticks(1)
         return advance
 
     drive(db, "d1", ["a", run(30), "3", run(5), "space"])
@@ -78,6 +78,24 @@ def test_the_clock_runs_tick_by_tick_while_the_doll_is_busy_and_waits_are_stored
     assert pressed == [31]
     assert sum(int(p.split(":")[1].rstrip("}")) for p, _ in waits) == 35
     verified(db, "d1")
+
+
+def test_the_timer_counts_the_ticks_the_wall_clock_says_have_passed(tmp_path: Path) -> None:
+    db = tmp_path / "d.db"
+    ok(db, *NEW)
+
+    def late_timer(app) -> None:  # noqa: ANN001
+        screen = app.screen
+        now = [100.0]
+        screen.wall_clock = lambda: now[0]
+        screen.running, screen.counted_until = True, 100.0
+        for at in (100.37, 100.38, 100.42):  # fired late (7 ticks), early (none), then 1
+            now[0] = at
+            screen.on_tick()
+        screen.action_pause()  # stores what passed as one wait
+
+    drive(db, "d1", [late_timer])
+    assert [(r[1], r[3]) for r in rows(db, "d1")][1:] == [("TicksWaited", '{"ticks":8}')]
 
 
 def test_the_screen_shows_the_doll_and_what_the_network_learned(tmp_path: Path) -> None:

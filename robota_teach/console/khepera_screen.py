@@ -46,6 +46,7 @@ LEGEND = [
     ("x", "execute a competence, step by step"),
     ("space / . / Esc", "execution: pause or run / one step / stop"),
     ("m", "scaffold: objects, lamp, robot, containers"),
+    ("u", "undo the last act (a retraction)"),
     ("?", "this legend"),
     ("q", "quit (every act is already stored)"),
 ]
@@ -109,7 +110,7 @@ class KheperaScreen(Screen[None]):
         Binding("space", "pause", "pause", show=False),
         Binding("full_stop", "step", "step", show=False),
         Binding("escape", "stop", "stop", show=False),
-        Binding("u", "undo", "undo", show=False),
+        Binding("u", "undo", "undo"),
         Binding("question_mark", "help", "keys"),
         Binding("q", "quit", "quit"),
     ]
@@ -285,8 +286,7 @@ class KheperaScreen(Screen[None]):
         self.app.push_screen(FormDialog(f"scaffold {change}", fields), apply)
 
     def action_undo(self) -> None:
-        self.message = Text("undo is not available yet", "yellow")  # UNDO: episodes.undo
-        self.refresh_panels()
+        self.act(self.teaching.undo)
 
     # ---- executing a competence step by step ------------------------------------------------
     def action_execute(self) -> None:

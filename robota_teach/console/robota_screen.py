@@ -3,11 +3,13 @@
 Time runs at the doll's real tick (50 ms) while the screen is open and not paused. Passing
 time is stored the way ``robota-teach wait N`` stores it: the ticks gone by are recorded as one
 ``TicksWaited`` before the next act, on pause and on quit, and tick by tick while the doll is
-busy (an arm up, a receptor lit, a sound playing) so the picture follows it.
+busy (an arm up, a receptor lit, a sound playing) so the picture follows it. The ticks are
+counted from the wall clock, so the doll keeps to real time however late the timer fires.
 """
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 from rich.text import Text
@@ -43,6 +45,7 @@ LEGEND = [
     ("r", "record a word in a key's sound slot"),
     ("space", "pause / run the doll's clock"),
     (". / >", "let one tick / one second pass"),
+    ("u", "undo the last act (a retraction)"),
     ("?", "this legend"),
     ("q", "quit (every act is already stored)"),
 ]
@@ -53,7 +56,7 @@ RobotaScreen { layout: vertical; }
           text-overflow: ellipsis; }
 #top { height: 14; }
 #doll-panel { width: 36; border: round $secondary; padding: 0 1; }
-#body { height: 9; }
+#body { height: 7; }
 #doll { width: 16; }
 #senses { width: 1fr; }
 #keyboard { height: auto; }
@@ -77,7 +80,7 @@ class RobotaScreen(Screen[None]):
         Binding("space", "pause", "pause"),
         Binding("full_stop", "step(1)", "tick"),
         Binding("greater_than_sign", "step(20)", "second", show=False),
-        Binding("u", "undo", "undo", show=False),
+        Binding("u", "undo", "undo"),
         Binding("question_mark", "help", "keys"),
         Binding("q", "quit", "quit"),
     ]
@@ -88,6 +91,8 @@ class RobotaScreen(Screen[None]):
         self.realtime = realtime
         self.running = realtime
         self.pending = 0
+        self.wall_clock: Callable[[], float] = time.monotonic
+        self.counted_until = 0.0  # the wall-clock time up to which ticks have been counted
         self.connection_watch = view.ConnectionWatch()
         self.message = Text("Press ? for the keys.", "grey70")
 
@@ -111,6 +116,7 @@ class RobotaScreen(Screen[None]):
         for stored in self.teaching.recent(6):
             log.add(stored)
         if self.realtime:
+            self.counted_until = self.wall_clock()
             self.set_interval(TICK_SECONDS, self.on_tick)
         self.refresh_panels()
 
@@ -141,9 +147,19 @@ class RobotaScreen(Screen[None]):
 
     # ---- time --------------------------------------------------------------------------------
     def on_tick(self) -> None:
+        """The timer: count the ticks the wall clock says have passed since the last count
+        (however late the timer fires), so the doll's time keeps to real time."""
+        now = self.wall_clock()
+        due = int((now - self.counted_until) / TICK_SECONDS)
+        if due > 0:
+            self.counted_until += due * TICK_SECONDS
+            self.pass_ticks(due)
+
+    def pass_ticks(self, ticks: int) -> None:
+        """``ticks`` of the running clock have passed (tests call this to drive time)."""
         if not self.running:
             return
-        self.pending += 1
+        self.pending += ticks
         if self.busy():
             self.flush()
         else:
@@ -212,14 +228,14 @@ class RobotaScreen(Screen[None]):
     def action_pause(self) -> None:
         self.flush()
         self.running = not self.running
+        self.counted_until = self.wall_clock()  # a pause is no time for the doll
         self.refresh_panels()
 
     def action_step(self, ticks: int) -> None:
         self.act(lambda: self.teaching.wait(ticks))
 
     def action_undo(self) -> None:
-        self.message = Text("undo is not available yet", "yellow")  # UNDO: episodes.undo
-        self.refresh_panels()
+        self.act(self.teaching.undo)
 
     def action_help(self) -> None:
         self.app.push_screen(HelpDialog("Robota keys", LEGEND))

@@ -58,10 +58,16 @@ class Teaching:
             raise
 
     def undo(self) -> ActResult:
-        """Retract the last act (a retraction, never a rewrite), through the live session."""
+        """Retract the last act (a retraction, never a rewrite), as ``robota-teach undo`` does;
+        the live session then catches up with the retraction."""
         from robota_teach.app.episodes import undo
 
-        edit = self.run(lambda: undo(self.store, self.name, append=self.live.append_bookkeeping))
+        def retract() -> Any:
+            edit = undo(self.store, self.name)
+            self.live.sync()
+            return edit
+
+        edit = self.run(retract)
         act = edit.report.get("act") or {}
         first, last = act.get("positions", ("?", "?"))
         return ActResult(f"undo {act.get('act', 'the last act')} (#{first}-#{last})",
