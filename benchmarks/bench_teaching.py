@@ -3,8 +3,8 @@
 Measured in one run, each against a baseline measured in the same run:
 
 1. In process, one moulding step of a live session (``app.live``: the act simulated, its event
-   appended, the memory folded) with 100 and with 10,000 events before it. Target: the 10k/100
-   ratio of the medians <= 1.2, and the median <= 2 ms.
+   appended, the memory folded) with 100 and with 10,000 events before it, the two sessions
+   taking turns. Target: the 10k/100 ratio of the medians <= 1.2, and the median <= 2 ms.
 2. As a whole process, one ``robota-teach mould`` on a 10,000-event session against the import
    floor ``python -c "import sqlalchemy, numpy"``. Target: <= 1.5x.
 3. ``robota-teach --version`` against ``python -c pass``. Target: <= 4x.
@@ -57,29 +57,28 @@ def build(store: EventStore, name: str, events: int) -> None:
     create_session(store, started, teaching.new_events, teaching.sim.to_state)
 
 
-def time_steps(store: EventStore, name: str, steps: int) -> tuple[float, float]:
-    """Median wall-clock and CPU seconds of one mould step of a live session."""
-    live = KheperaLive.open(store, name)
-    for n in range(10):  # warm-up
-        live.mould(MOVES[n % len(MOVES)])
-    walls, cpus = [], []
-    for n in range(steps):
-        wall, cpu = time.perf_counter(), time.process_time()
-        live.mould(MOVES[n % len(MOVES)])
-        walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
-    return statistics.median(walls), statistics.median(cpus)
-
-
 def in_process(tmp: Path, steps: int) -> None:
+    """One mould step of a live session with 100 and with 10,000 events before it, the two
+    sessions taking turns step by step (so both see the same machine load)."""
+    sizes = (100, 10_000)
     with open_store(str(tmp / "steps.db")) as store:
-        medians = {}
-        for events in (100, 10_000):
+        sessions = {}
+        for events in sizes:
             build(store, f"s{events}", events)
-            medians[events] = time_steps(store, f"s{events}", steps)
-            wall, cpu = medians[events]
-            print(f"in process, one mould step after {events:>6} events: {wall * 1e3:.3f} ms "
-                  f"(CPU {cpu * 1e3:.3f} ms; medians of {steps})")
+            sessions[events] = KheperaLive.open(store, f"s{events}")
+        walls: dict[int, list[float]] = {n: [] for n in sizes}
+        cpus: dict[int, list[float]] = {n: [] for n in sizes}
+        for step in range(-10, steps):  # the first ten are a warm-up
+            for events, live in sessions.items():
+                wall, cpu = time.perf_counter(), time.process_time()
+                live.mould(MOVES[step % len(MOVES)])
+                if step >= 0:
+                    walls[events].append(time.perf_counter() - wall)
+                    cpus[events].append(time.process_time() - cpu)
+    medians = {n: (statistics.median(walls[n]), statistics.median(cpus[n])) for n in sizes}
+    for events, (wall, cpu) in medians.items():
+        print(f"in process, one mould step after {events:>6} events: {wall * 1e3:.3f} ms "
+              f"(CPU {cpu * 1e3:.3f} ms; medians of {steps})")
     (small, small_cpu), (large, large_cpu) = medians[100], medians[10_000]
     ratio = large / small
     print(f"  ratio 10,000 / 100: {ratio:.2f} ({verdict(ratio <= 1.2)} <= 1.2; CPU "

@@ -88,8 +88,8 @@ def warnings_for(steps: list[StepInfo], features: dict[str, float]) -> list[str]
                      f"({names}): the robot is pressed against an obstacle")
     force = features["repulsive_force"]
     if force >= NEAR_FORCE:
-        side = math.degrees(features["repulsive_angle"])
-        found.append(f"obstacle very close: repulsive force {force:.0f} at {side:+.0f} deg "
+        side = int(round(math.degrees(features["repulsive_angle"])))
+        found.append(f"obstacle very close: repulsive force {force:.0f} at {side:+d} deg "
                      "(0 is dead ahead, + is left)")
     return found
 
