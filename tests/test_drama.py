@@ -168,69 +168,8 @@ def test_capacity_32_keys() -> None:
     assert sum(ok) / len(ok) >= 0.95
 
 
-# ------------------------------------------------------------------------------ noise
-def corrupt(trace: Trace, rate: float, rng: np.random.Generator,
-            pools: dict[str, tuple[str, ...]], extras: tuple[str, ...]) -> Trace:
-    """Each event, with probability ``rate``, is corrupted in one of four ways: a wrong unit
-    (another of its pool: a wrong key, a wrong action or percept), dropped, followed by an
-    extra random unit of ``extras`` at a random tick of the span, or jittered by one tick."""
-    span = trace[-1][0]
-    out: Trace = []
-    for t, unit in trace:
-        if rng.random() >= rate:
-            out.append((t, unit))
-            continue
-        kind = int(rng.integers(4))
-        if kind == 0:
-            pool = [u for u in pools[unit.split(":")[0]] if u != unit]
-            out.append((t, str(rng.choice(pool))))
-        elif kind == 2:
-            out += [(t, unit), (int(rng.integers(1, span)), str(rng.choice(extras)))]
-        elif kind == 3:
-            out.append((max(0, t + int(rng.choice((-1, 1)))), unit))
-    return sorted(out)
-
-
-def noisy_curve(lessons: dict[str, Trace], net: Drama, modality: str, rate: float,
-                rng: np.random.Generator, rounds: int = 10) -> list[float]:
-    """Accuracy after each round of one (corrupted) demonstration of every lesson."""
-    pools: dict[str, set[str]] = {}
-    for trace in lessons.values():
-        for _, unit in trace:
-            pools.setdefault(unit.split(":")[0], set()).add(unit)
-    if modality == "act":
-        pools["act"] = set(ACTIONS)
-    frozen = {m: tuple(sorted(u)) for m, u in pools.items()}
-    curve = []
-    for _ in range(rounds):
-        for trace in lessons.values():
-            teach(net, corrupt(trace, rate, rng, frozen, frozen[modality]))
-        ok = [matches(recalled(net, trigger, modality),
-                      [e for e in trace if net.modality(e[1]) == modality])
-              for trigger, trace in lessons.items()]
-        curve.append(sum(ok) / len(ok))
-    return curve
-
-
-def test_noise_30_percent_sequences() -> None:
-    lessons = random_sequences(np.random.default_rng(4), 8)
-    curve = noisy_curve(lessons, action_net(8), "act", 0.3, np.random.default_rng(5))
-    assert curve[-1] >= 0.9, curve
-
-
-def test_noise_30_percent_sentences() -> None:
-    lessons = sentence_traces(np.random.default_rng(6))
-    curve = noisy_curve(lessons, sentence_net(), "key", 0.3, np.random.default_rng(7))
-    assert curve[-1] >= 0.9, curve
-
-
-def test_robust_time_parameter_is_what_the_noise_figures_rest_on() -> None:
-    """With the plain paper rule (every association confirms) the same teaching does worse."""
-    lessons = random_sequences(np.random.default_rng(4), 8)
-    plain = Drama(action_net(8).units, DramaParams(robust_tp=False))
-    a = noisy_curve(lessons, plain, "act", 0.3, np.random.default_rng(5))
-    b = noisy_curve(lessons, action_net(8), "act", 0.3, np.random.default_rng(5))
-    assert sum(b) > sum(a), (a, b)
+# Noise: the one noise model is the demonstrator's (robota_teach/sim/robota/noise.py); the 30%
+# noise experiment runs on the doll, in tests/test_robota_experiments.py.
 
 
 # ---------------------------------------------------- fixed connections, erase, transfer

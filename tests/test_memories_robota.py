@@ -35,9 +35,12 @@ def test_drama_show_at_a_position_and_diff(taught: Path) -> None:
                           str(events[-1]["position"]), "--json").stdout)
     gained = {(c["src"], c["dst"]) for c in diff["gained"]}
     # hand-left is seen by the chest's right detector (mirror-fashion), look-right by the
-    # glasses' right one; the episode links those and the key, both ways
-    episode = ("ir:chest_right", "ir:glasses_right", "key:3")
-    assert gained == {(a, b) for a in episode for b in episode if a != b}
+    # glasses' right one; each moves its motor one tick later, and the motors are inputs too:
+    # the episode links all five, both ways, except the two fixed imitation connections
+    episode = ("ir:chest_right", "motor:arm_right", "ir:glasses_right", "motor:head_right",
+               "key:3")
+    fixed = {("ir:chest_right", "motor:arm_right"), ("ir:glasses_right", "motor:head_right")}
+    assert gained == {(a, b) for a in episode for b in episode if a != b} - fixed
     assert diff["lost"] == []
     same = json.loads(cli(taught, "drama", "diff", "doll", "doll", "--json").stdout)
     assert same["gained"] == same["lost"] == same["changed"] == []

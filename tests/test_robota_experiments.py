@@ -56,13 +56,15 @@ def test_32_key_capacity_lesson_retrieves_at_least_95_percent(store):
     assert result["trials"] == 32 and result["success_rate"] >= 0.95
 
 
-def _noisy_accuracy(name: str, seeds: range) -> tuple[float, int]:
+def _noisy_accuracy(name: str, seeds: range, drama: dict | None = None) -> tuple[float, int]:
+    """Accuracy at 30% noise of a lesson taught as `lesson run` does into new sessions."""
     base = lesson(name)
     plan = dataclasses.replace(base.teaching, noise=0.3, max_trials=10)
     noisy = dataclasses.replace(base, teaching=plan)
+    settings = app.settings_for(base.keys, drama)
     right = total = most = 0
     for seed in seeds:
-        world = RobotaWorld(SessionStarted("n", "robota", seed, settings={"keys": base.keys}))
+        world = RobotaWorld(SessionStarted("n", "robota", seed, settings=settings))
         effort = teach(world, noisy, np.random.default_rng(seed))
         most = max(most, effort["max_trials_per_item"])
         for item in noisy.items:

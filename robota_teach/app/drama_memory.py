@@ -9,6 +9,7 @@ from robota_teach.app.database import projections_of
 from robota_teach.app.robota_memory import network_of
 from robota_teach.core.drama import Drama
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.robota.network import preset_of
 from robota_teach.storage.store import EventStore
 
 TOLERANCE = 1e-9
@@ -32,9 +33,12 @@ def show(store: EventStore, session: str, at: int | None = None, limit: int = 20
          plot: Path | None = None, include_retracted: bool = False) -> dict[str, Any]:
     net, position = network_at(store, session, at, include_retracted)
     conns = sorted(net.connections(), key=lambda c: (-c.cf, c.src, c.dst))
+    settings = store.get_session(session).settings
     result: dict[str, Any] = {
         "session": session, "at": position, "include_retracted": include_retracted,
         "units": len(net.units),
+        "preset": preset_of(settings), "preset_recorded": "drama_preset" in settings,
+        "parameters": net.params.to_dict(), "deviations": net.params.deviations(),
         "connections": len(conns), "erased": [list(p) for p in net.erased_pairs],
         "strongest": [_connection(c) for c in conns[:limit]],
     }

@@ -18,6 +18,7 @@ import numpy as np
 
 from robota_teach.app.live_robota import RobotaLive
 from robota_teach.app.live_session import create_session
+from robota_teach.core.drama import DEFAULT_PRESET, DramaParams, check_knowledge
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.events import NewEvent
 from robota_teach.core.robota import network, units
@@ -38,16 +39,23 @@ RUN_TICKS = 400  # a run lasts 20 s of robot time: the longest taught sequence t
 
 # ---- sessions ------------------------------------------------------------------------------
 
-def settings_for(keys: int, drama: dict[str, Any] | None = None) -> dict[str, Any]:
-    settings: dict[str, Any] = {"keys": units.check_key_count(keys), "tick_ms": units.TICK_MS}
-    if drama:
-        settings["drama"] = dict(drama)
-    network.build(keys, settings)  # validates the DRAMA parameters
+def settings_for(keys: int, drama: dict[str, Any] | None = None,
+                 preset: str = DEFAULT_PRESET) -> dict[str, Any]:
+    """A new session's settings: the keyboard, the DRAMA preset and every parameter it
+    resolves to (so a later change of a preset cannot change what a stored session means),
+    and motors as inputs of the network."""
+    params = DramaParams.preset(preset, drama)
+    settings: dict[str, Any] = {
+        "keys": units.check_key_count(keys), "tick_ms": units.TICK_MS,
+        "drama_preset": preset, "drama": params.to_dict(), "motor_inputs": True,
+    }
+    network.build(keys, settings)
     return settings
 
 
-def new_session(store: EventStore, name: str, seed: int, keys: int = 8) -> SessionInfo:
-    return store.create_session(name, "robota", seed, settings=settings_for(keys))
+def new_session(store: EventStore, name: str, seed: int, keys: int = 8,
+                drama: str = DEFAULT_PRESET) -> SessionInfo:
+    return store.create_session(name, "robota", seed, settings=settings_for(keys, preset=drama))
 
 
 def open_live(store: EventStore, name: str) -> RobotaLive:
@@ -105,7 +113,7 @@ def run_lesson(
     existing = _find(store, name)
     if existing is None:
         use_seed = lesson.seed if seed is None else seed
-        settings = settings_for(lesson.keys, lesson.drama)
+        settings = settings_for(lesson.keys, lesson.drama_overrides, lesson.drama_preset)
         world = RobotaWorld(SessionStarted(name, "robota", use_seed, settings=settings))
         effort = teach(world, lesson, np.random.default_rng(use_seed), progress)
         create_session(store, world.started, world.log[1:], world.to_state)
@@ -257,6 +265,10 @@ def drama_load(store: EventStore, session: str, path: Path) -> dict[str, Any]:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, ValueError) as exc:
         raise ValidationError(f"cannot read DRAMA knowledge from {path}: {exc}") from None
-    if not isinstance(data, dict):
-        raise ValidationError(f"{path}: DRAMA knowledge must be a JSON object")
+    except RecursionError:
+        raise ValidationError(f"{path}: JSON nested too deeply to be DRAMA knowledge") from None
+    try:
+        check_knowledge(data)
+    except ValidationError as exc:
+        raise ValidationError(f"{path}: {exc}") from None
     return open_live(store, session).load_knowledge(Path(path).name, data).to_dict()

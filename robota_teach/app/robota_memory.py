@@ -21,7 +21,9 @@ class RobotaMemoryAdapter:
 
     def dump(self, state: fold.FoldState) -> dict[str, Any]:
         driver = state.driver
+        motors = {"motor_inputs": True} if state.motor_inputs else {}  # absent before motors
         return {
+            **motors,
             "network": None if driver is None else driver.net.to_state(),
             "clock": 0 if driver is None else driver.clock,
             "learn": True if driver is None else driver.learn,
@@ -37,7 +39,8 @@ class RobotaMemoryAdapter:
             driver = fold.NetworkDriver(Drama.from_state(data["network"]), int(data["clock"]),
                                         bool(data["learn"]), bool(data["recall"]))
         return fold.FoldState(driver, int(data["keys"]), int(data["pending_tick"]),
-                              list(data["pending"]))
+                              list(data["pending"]),
+                              motor_inputs=bool(data.get("motor_inputs", False)))
 
 
 ADAPTER = RobotaMemoryAdapter()
@@ -46,6 +49,6 @@ ADAPTER = RobotaMemoryAdapter()
 def network_of(state: fold.FoldState) -> Drama:
     """The network with every input so far presented (the projection itself is left as is)."""
     settled = fold.FoldState(copy.deepcopy(state.driver), state.keys, state.pending_tick,
-                             list(state.pending))
+                             list(state.pending), motor_inputs=state.motor_inputs)
     fold.flush(settled)
     return settled.net

@@ -128,6 +128,10 @@ def drama_show(
     erased = ", ".join(f"{a}-{b}" for a, b in result["erased"]) or "none"
     console.print(f"{result['connections']} connection(s) over {result['units']} units; "
                   f"erased modality pairs: {erased}")
+    on = [name for name, value in result["deviations"].items() if value]
+    recorded = "" if result["preset_recorded"] else " (recorded before presets)"
+    console.print(f"DRAMA preset {result['preset']}{recorded}; deviations on: "
+                  f"{', '.join(on) or 'none'}")
     if "plot" in result:
         console.print(f"heatmap written to {result['plot']}")
 

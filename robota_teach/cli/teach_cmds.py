@@ -46,17 +46,27 @@ def session_new(
     ] = None,
     keys: Annotated[int, typer.Option("--keys", min=1, help="Robota: keyboard size.")] = 8,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
+    drama: Annotated[str | None, typer.Option(
+        "--drama", help="Robota: DRAMA preset, paper (equations 1-4 as printed) or robust "
+        "(the reconstruction the lessons need; the default).")] = None,
 ) -> None:
-    """Start a teaching session for a robot, in a fresh simulated world."""
+    """Start a teaching session for a robot, in a fresh simulated world.
+
+    Example: `robota-teach session new doll --robot robota --drama paper`.
+    """
     module = robot_module(robot)
     store = get_store(ctx)
     if robot == "khepera":
+        if drama is not None:
+            raise ValidationError("--drama applies to a robota session only")
         info = module.new_session(store, name, seed, world)
     else:
         if world is not None:
             raise ValidationError("--world applies to a khepera session only")
-        info = module.new_session(store, name, seed, keys)
-    console.print(f"Session {info.name!r} ({info.robot}, seed {info.seed}) created.")
+        info = module.new_session(store, name, seed, keys, drama or "robust")
+    preset = info.settings.get("drama_preset")
+    network = f", DRAMA {preset}" if preset else ""
+    console.print(f"Session {info.name!r} ({info.robot}, seed {info.seed}{network}) created.")
 
 
 @lesson_app.command("list")

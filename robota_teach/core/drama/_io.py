@@ -3,6 +3,7 @@
 Knowledge format (JSON-able, tuples for sequences, so it fits an event payload)::
 
     {"format": "drama-knowledge", "version": 1, "decay": 0.98,
+     "flip_ratio": true, "fire_at_delay": true,   # the reading tp was recorded with
      "units": ("key:1", ...),
      "connections": ((src, dst, tp, cf, fixed, tp_alt, cf_alt), ...),
      "erased": ((modality_a, modality_b), ...)}
@@ -27,19 +28,44 @@ if TYPE_CHECKING:
 
 FORMAT = "drama-knowledge"
 STATE_FORMAT = "drama-state"
+FIELDS = ("format", "version", "decay", "flip_ratio", "fire_at_delay", "units", "connections",
+          "erased")
 
 
-def fixed_wiring(
-    tp: npt.NDArray[np.float64], fixed: npt.NDArray[np.bool_], log_decay: float
-) -> dict[int, dict[int, tuple[int, ...]]]:
-    """Sparse view of the fixed connections: source -> {delay in ticks: targets}."""
-    off = fixed.copy()
-    np.fill_diagonal(off, False)
-    wiring: dict[int, dict[int, list[int]]] = {}
-    for s, d in zip(*np.nonzero(off), strict=True):
-        delay = int(round(math.log(float(tp[s, d])) / log_decay))
-        wiring.setdefault(int(s), {}).setdefault(delay, []).append(int(d))
-    return {s: {k: tuple(v) for k, v in sorted(w.items())} for s, w in wiring.items()}
+def check_document(data: Any) -> None:
+    """Refuse a knowledge document with fields or shapes ``export_params`` never writes.
+
+    Loading checks the values against a network; this checks the document on its own, before
+    it is kept as an event: only the known fields, units a list of names, connections a list of
+    5- or 7-field rows of scalars, erased a list of name pairs.
+    """
+    if not isinstance(data, dict):
+        raise ValidationError("DRAMA knowledge must be a JSON object")
+    unknown = sorted(str(k) for k in set(data) - set(FIELDS))
+    if unknown:
+        raise ValidationError(f"unknown field(s) in DRAMA knowledge: {', '.join(unknown)}")
+    units = data.get("units", ())
+    if not isinstance(units, list | tuple) or not all(isinstance(u, str) for u in units):
+        raise ValidationError("DRAMA knowledge: units must be a list of unit names")
+    for row in _rows(data, "connections"):
+        if len(row) not in (5, 7) or not all(isinstance(x, str | int | float | bool)
+                                              for x in row):
+            raise ValidationError(f"DRAMA knowledge: bad connection {_short(row)}")
+    for pair in _rows(data, "erased"):
+        if len(pair) != 2 or not all(isinstance(m, str) for m in pair):
+            raise ValidationError(f"DRAMA knowledge: bad erased pair {_short(pair)}")
+
+
+def _rows(data: dict[str, Any], key: str) -> list[Any]:
+    rows = data.get(key, ())
+    if not isinstance(rows, list | tuple) or not all(isinstance(r, list | tuple) for r in rows):
+        raise ValidationError(f"DRAMA knowledge: {key} must be a list of lists")
+    return list(rows)
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _stored(net: Drama) -> npt.NDArray[np.bool_]:
@@ -61,6 +87,8 @@ def export_knowledge(net: Drama) -> dict[str, Any]:
         "format": FORMAT,
         "version": 1,
         "decay": net.params.decay,
+        "flip_ratio": net.params.flip_ratio,
+        "fire_at_delay": net.params.fire_at_delay,
         "units": names,
         "connections": conns,
         "erased": net.erased_pairs,
@@ -76,6 +104,11 @@ def load_knowledge(net: Drama, data: dict[str, Any], replace: bool, strict: bool
             f"DRAMA knowledge has decay {data.get('decay')!r}, this network {net.params.decay!r}:"
             " time parameters would mean other delays"
         )
+    for name in ("flip_ratio", "fire_at_delay"):  # absent: written by the robust reading
+        if data.get(name, True) != getattr(net.params, name):
+            raise ValidationError(
+                f"DRAMA knowledge has {name}={data.get(name, True)!r}, this network "
+                f"{getattr(net.params, name)!r}: time parameters would mean other delays")
     conns = [c for c in (_check_connection(net, c, strict) for c in data.get("connections", ()))
              if c is not None]
     erased = [p for p in (_check_pair(net, p, strict) for p in data.get("erased", ()))
@@ -144,6 +177,7 @@ def state_of(net: Drama) -> dict[str, Any]:
         "params": net.params.to_dict(),
         "clock": net.clock,
         "input_tick": _trace_out(names, net._input_tick),
+        "echo_tick": _trace_out(names, net._echo_tick),
         "excite_tick": _trace_out(names, net._excite_tick),
         "knowledge": export_knowledge(net),
     }
@@ -153,10 +187,11 @@ def network_from_state(cls: type[Drama], data: dict[str, Any]) -> Drama:
     if not isinstance(data, dict) or data.get("format") != STATE_FORMAT:
         raise ValidationError("not a DRAMA state (format 'drama-state')")
     knowledge = data["knowledge"]
-    net = cls(tuple(knowledge["units"]), DramaParams.from_dict(dict(data["params"])))
+    net = cls(tuple(knowledge["units"]), DramaParams.from_legacy(dict(data["params"])))
     net.load_params(knowledge, replace=True, strict=True)
     net.clock = int(data["clock"])
     net._input_tick = _trace_in(net, data["input_tick"])
+    net._echo_tick = _trace_in(net, data.get("echo_tick", ()))  # absent before echoes
     net._excite_tick = _trace_in(net, data["excite_tick"])
     return net
 
@@ -174,13 +209,21 @@ def _trace_in(net: Drama, items: Any) -> dict[int, int]:
 def list_connections(net: Drama, min_cf: float, limit: int | None) -> list[Connection]:
     mask = _stored(net) & ((net._cf > min_cf) | net._fixed)
     rows, cols = np.nonzero(mask)
-    log_decay = math.log(net.params.decay)
     found = [
         Connection(
             net.units[s], net.units[d], float(net._tp[s, d]), float(net._cf[s, d]),
-            math.log(float(net._tp[s, d])) / log_decay, bool(net._fixed[s, d]),
+            _delay(net, float(net._tp[s, d]), bool(net._fixed[s, d])), bool(net._fixed[s, d]),
         )
         for s, d in zip(rows.tolist(), cols.tolist(), strict=True)
     ]
     found.sort(key=lambda c: (-c.cf, net._index[c.src], net._index[c.dst]))
     return found if limit is None else found[:limit]
+
+
+def _delay(net: Drama, tp: float, fixed: bool) -> float:
+    """A connection's delay in ticks as users read it (see ``Connection``)."""
+    params = net.params
+    offset = math.log(tp) / math.log(params.decay)
+    if fixed:
+        return offset + params.lag
+    return offset if params.flip_ratio else -offset

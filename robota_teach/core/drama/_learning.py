@@ -1,18 +1,20 @@
-"""The association rule of DRAMA (equations 1 and 2 as settled in docs/drama.md), vectorised.
+"""The association rule of DRAMA (equations 1 and 2, docs/drama.md), vectorised.
 
 Per connection j -> i the network keeps four numbers:
 
 - tp: the time parameter, the running mean of eq. 1 of the activation ratio, weighted by cf / a;
-- cf: the confidence factor, ``cf += a`` (eq. 2) each time an association *confirms* tp, i.e.
-  its delay is within ``learn_tolerance`` ticks of the recorded one;
-- tp_alt, cf_alt: a challenger. A sample that disagrees with tp feeds the challenger instead
-  (eq. 1 and 2 applied to it); a sample that fits neither weakens the challenger by a, or seeds
-  it when empty. Once the challenger holds more confidence than tp, the two swap.
+- cf: the confidence factor, ``cf += a`` (eq. 2). As printed, at every association; with
+  ``cf_confirming`` only when the association *confirms* tp, i.e. its delay is within
+  ``learn_tolerance`` ticks of the recorded one;
+- tp_alt, cf_alt: a challenger (``robust_tp``). A sample that disagrees with tp feeds the
+  challenger instead of the mean (eq. 1 and 2 applied to it); a sample that fits neither
+  weakens the challenger by a, or seeds it when empty. Once the challenger holds more
+  confidence than tp, the two swap.
 
-So cf counts the temporally consistent co-activations: a unit that turns up in a trace at
-random moments (noise: extra, wrong or re-fired events) keeps a low cf and loses the
-winner-take-all of eq. 4, and scattered samples cannot move tp. ``robust_tp=False`` gives the
-plain paper rule (every association confirms: cf counts all, tp averages all).
+With both switches, cf counts the temporally consistent co-activations: a unit that turns up in
+a trace at random moments (noise: extra, wrong or re-fired events) keeps a low cf and loses the
+winner-take-all of eq. 4, and scattered samples cannot move tp. With neither, this is the
+printed rule: every association adds a to cf and its sample to the mean of tp.
 """
 
 from __future__ import annotations
@@ -51,11 +53,15 @@ def associate(old: FloatArray, sample: FloatArray, params: DramaParams,
     empty = cf <= 0
     log_sample = np.log(sample)
     agree = ~empty
+    near = agree
+    if params.robust_tp or params.cf_confirming:
+        near = agree & _near(log_sample, tp, params, log_decay)
     if params.robust_tp:
-        agree &= _near(log_sample, tp, params, log_decay)
+        agree = near
+    counted = (near | empty) if params.cf_confirming else np.ones_like(empty)
     tp[agree] = _mean(tp[agree], cf[agree] / a, sample[agree])  # eq. 1
     tp[empty] = sample[empty]
-    cf[agree | empty] += a  # eq. 2
+    cf[counted] += a  # eq. 2
     other = np.flatnonzero(~(empty | agree))
     if other.size:
         _challenge(new, other, sample, log_sample, params, log_decay)

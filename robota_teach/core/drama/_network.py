@@ -8,6 +8,7 @@ Public interface::
     net.units / net.index(name) / net.modality(name) / net.clock (index of the next tick)
     net.tick(inputs, learn=True, recall=True) -> list[int]   # one tick; outputs sorted
     net.tick_named(names, ...) -> list[str]
+    net.echo(units, learn=True)   # units fired last tick, reported back as inputs of that tick
     net.advance_idle(n, recall=True) -> list[(tick, unit)]  # == n x tick([]), jumps when quiet
     net.retrieve(trigger, max_ticks=None) -> list[(offset, unit)]  # side-effect free query
     net.set_fixed(src, dst, delay=1, cf=None); net.is_fixed(src, dst)
@@ -19,11 +20,14 @@ Public interface::
 Units are addressed by index (int) or name (str) wherever a unit is expected; ``tick`` is
 typed for indices and returns indices (``tick_named`` takes and returns names).
 
-The state of a tick: each unit has an *input trace* (the tick of its last external input) and
-an *excitation* (the tick it was last activated by the network). Its activation is
-``y = decay ** age`` of the newer of the two while ``y > floor``. Only input traces take part
-in association, and only input-traced units (cues) drive learned connections; any active unit
-drives fixed connections. Why: see docs/drama.md, "Cues and outputs".
+The state of a tick: each unit has an *input trace* (the tick of its last external input), an
+*echo* (the tick its own firing was last reported back as an input, e.g. an actuator the
+network moved) and an *excitation* (the tick it was last activated by the network). Its
+activation is ``y = decay ** age`` of the newest of the three while ``y > floor``. With the
+``robust`` defaults only input traces and echoes take part in association, only input-traced
+units (cues) drive learned connections, and any active unit drives fixed connections (why: see
+docs/drama.md, "Cues and outputs"). With ``cues_are_inputs`` / ``inputs_associate`` off, as
+printed, every active unit does both, with its activation.
 """
 
 from __future__ import annotations
@@ -41,7 +45,7 @@ import numpy.typing as npt
 from robota_teach.core.drama import _io as drama_io
 from robota_teach.core.drama._learning import Slots, associate
 from robota_teach.core.drama._params import Connection, DramaParams, check_units, modality
-from robota_teach.core.drama._schedule import Schedule, cue_schedule
+from robota_teach.core.drama._schedule import RowCache, Schedule, cue_schedule, fixed_schedules
 from robota_teach.core.errors import NotFoundError, ValidationError
 
 FloatArray = npt.NDArray[np.float64]
@@ -72,9 +76,12 @@ class Drama:
         self._log_decay = math.log(self.params.decay)
         self._pow = np.array([self.params.decay**k for k in range(self._mem + 1)])
         self.clock = 0
+        self._lag = self.params.lag
         self._input_tick: dict[int, int] = {}
+        self._echo_tick: dict[int, int] = {}
         self._excite_tick: dict[int, int] = {}
         self._sched: dict[int, Schedule] = {}
+        self._rows = RowCache(self.params, self._log_decay, self._mem)
         self._fixed_out: dict[int, Schedule] = {}
 
     # ----------------------------------------------------------------- names and indices
@@ -111,16 +118,22 @@ class Drama:
         """Advance one tick; ``inputs`` are the units whose bit turned on (eq. 3's x_i > 0).
 
         Order within a tick: expire decayed units; inputs set y = 1; excitation (eq. 3-4) is
-        computed from the state before this tick's excitations; then, if ``learn``, every new
-        input is associated with every input-traced unit (eq. 1-2). ``recall=False`` leaves
-        only fixed connections firing (e.g. while a demonstrator is teaching). Returns the
-        units activated this tick by input or excitation, sorted.
+        computed from the state before this tick's excitations (as printed, without
+        ``fire_at_delay``: from the state of the previous tick, before this tick's inputs);
+        then, if ``learn``, every new input is associated with the units that take part in
+        association (eq. 1-2). ``recall=False`` leaves only fixed connections firing (e.g.
+        while a demonstrator is teaching). Returns the units activated this tick by input or
+        excitation, sorted.
         """
         now = self.clock
         new = sorted({self._unit(i) for i in inputs})
         self._prune(now)
-        _stamp(self._input_tick, new, now)
-        excited = self._excite(now, recall)
+        if self._lag:
+            excited = self._excite(now, recall)
+            _stamp(self._input_tick, new, now)
+        else:
+            _stamp(self._input_tick, new, now)
+            excited = self._excite(now, recall)
         _stamp(self._excite_tick, sorted(excited), now)
         if learn and new:
             self._associate(now, new)
@@ -134,11 +147,34 @@ class Drama:
         out = self.tick([self.index(n) for n in names], learn=learn, recall=recall)
         return [self.units[k] for k in out]
 
-    def advance_idle(self, ticks: int, recall: bool = True) -> list[tuple[int, int]]:
+    def echo(self, units: Iterable[int | str], learn: bool = True) -> None:
+        """Units reported back as inputs of the last computed tick, after it was computed.
+
+        An actuator the network moved at tick t is seen by its event detector at tick t; the
+        detector's input reaches the network after the network computed t. The echoed units
+        are associated (if ``learn``) as inputs of t, with the units that take part in
+        association, this tick's inputs and earlier echoes included. Being the network's own
+        activity, an echo is not a cue (``cues_are_inputs``) and changes no firing of tick t.
+        Units that were inputs of t already are skipped.
+        """
+        if self.clock == 0:
+            raise ValidationError("no tick computed yet: nothing to echo")
+        now = self.clock - 1
+        done = {u for trace in (self._input_tick, self._echo_tick)
+                for u, t in trace.items() if t == now}
+        new = sorted({self._unit(u) for u in units} - done)
+        _stamp(self._echo_tick, new, now)
+        if learn and new:
+            self._associate(now, new)
+
+    def advance_idle(self, ticks: int, recall: bool = True, until_firing: bool = False
+                     ) -> list[tuple[int, int]]:
         """Run ``ticks`` input-free ticks; exactly ``ticks`` calls of ``tick([])``.
 
         Ticks where nothing can fire are skipped in one step (cost independent of ``ticks``).
-        Returns the (absolute tick, unit) firings that happened on the way, usually none.
+        Returns the (absolute tick, unit) firings that happened on the way, usually none. With
+        ``until_firing`` it stops just after the first tick at which something fired (so an
+        echo can follow it); ``clock`` tells how far it got.
         """
         if ticks < 0:
             raise ValidationError(f"cannot advance by a negative number of ticks ({ticks})")
@@ -152,6 +188,8 @@ class Drama:
                 break
             self.clock = max(self.clock, nxt)
             fired.extend((nxt, u) for u in self.tick((), learn=False, recall=recall))
+            if until_firing and fired:
+                break
         return fired
 
     def retrieve(
@@ -168,33 +206,47 @@ class Drama:
         if horizon < 1:
             raise ValidationError(f"max_ticks must be at least 1, got {horizon}")
         trig = sorted({self._unit(u) for u in trigger})
-        saved = (self.clock, self._input_tick, self._excite_tick)
-        self._input_tick, self._excite_tick = {}, {}
+        saved = (self.clock, self._input_tick, self._echo_tick, self._excite_tick)
+        self._input_tick, self._echo_tick, self._excite_tick = {}, {}, {}
         try:
             start = self.clock
             fired = [(0, u) for u in self.tick(trig, learn=False) if u not in trig]
             fired += [(t - start, u) for t, u in self.advance_idle(horizon - 1)]
         finally:
-            self.clock, self._input_tick, self._excite_tick = saved
+            self.clock, self._input_tick, self._echo_tick, self._excite_tick = saved
         return fired
 
     def activation(self, unit: int | str) -> float:
         """y of ``unit`` after the last computed tick (0.0 when not active)."""
-        k = self._unit(unit)
-        last = max(self._input_tick.get(k, -1), self._excite_tick.get(k, -1))
+        last = self._last(self._unit(unit))
         age = self.clock - 1 - last
-        return float(self._pow[age]) if last >= 0 and age <= self._mem else 0.0
+        return float(self._pow[age]) if last >= 0 and 0 <= age <= self._mem else 0.0
 
     def active_units(self) -> list[int]:
         """Units with y > floor after the last computed tick, sorted."""
-        both = set(self._input_tick) | set(self._excite_tick)
+        both = set(self._input_tick) | set(self._echo_tick) | set(self._excite_tick)
         return sorted(k for k in both if self.activation(k) > 0.0)
+
+    def _last(self, unit: int) -> int:
+        """The tick ``unit`` was last activated (input, echo or excitation); -1 if never."""
+        return max(self._input_tick.get(unit, -1), self._echo_tick.get(unit, -1),
+                   self._excite_tick.get(unit, -1))
+
+    def _newest(self) -> dict[int, int]:
+        """Every unit with a stamp -> the tick of its newest activation."""
+        newest = dict(self._excite_tick)
+        for trace in (self._echo_tick, self._input_tick):
+            for u, t in trace.items():
+                if t > newest.get(u, -1):
+                    newest[u] = t
+        return newest
 
     def _prune(self, now: int) -> None:
         """Drop expired units. The traces are kept in firing order (see ``_stamp``), so only
-        the expired front of each is visited: O(expired), not O(active)."""
-        oldest = now - self._mem
-        for trace in (self._input_tick, self._excite_tick):
+        the expired front of each is visited: O(expired), not O(active). As printed, eq. 4
+        reads y(t-1), so a source stays one tick longer."""
+        oldest = now - self._mem - self._lag
+        for trace in (self._input_tick, self._echo_tick, self._excite_tick):
             while trace:
                 unit = next(iter(trace))
                 if trace[unit] >= oldest:
@@ -203,26 +255,43 @@ class Drama:
 
     def _excite(self, now: int, recall: bool) -> set[int]:
         out: set[int] = set()
+        p = self.params
+        newest = None
+        if self._fixed_out or not p.cues_are_inputs:
+            newest = self._newest()
         if self._fixed_out:
-            for u in set(self._input_tick) | set(self._excite_tick):
-                wiring = self._fixed_out.get(u)
-                if wiring:
-                    last = max(self._input_tick.get(u, -1), self._excite_tick.get(u, -1))
-                    out.update(wiring.fire.get(now - last, ()))
+            assert newest is not None
+            wired = [(u, i) for u, last in newest.items() if u in self._fixed_out
+                     for i in self._fixed_out[u].fire.get(now - last, ())]
+            out.update(i for _u, i in (wired if p.fixed_exempt else self._winners(wired,
+                                                                                 newest)))
         if recall:
-            for c, t in self._input_tick.items():
-                for i in self._schedule(c).fire.get(now - t, ()):
-                    if self._wins(c, i):
-                        out.add(i)
+            cues = self._input_tick if p.cues_are_inputs else newest
+            assert cues is not None
+            learned = [(c, i) for c, t in cues.items()
+                       for i in self._schedule(c).fire.get(now - t, ())]
+            if learned:
+                out.update(i for _c, i in self._winners(learned, cues))
         return out
 
-    def _wins(self, cue: int, target: int) -> bool:
-        """Eq. 4, second condition: cf beats max(cf from active cues into target) / T."""
-        if len(self._input_tick) == 1:
-            return True
-        cf, fixed = self._cf, self._fixed
-        best = max(float(cf[k, target]) for k in self._input_tick if not fixed[k, target])
-        return float(cf[cue, target]) > best / self.params.T
+    def _winners(self, candidates: list[tuple[int, int]], sources: dict[int, int]
+                 ) -> list[tuple[int, int]]:
+        """Eq. 4, second condition: src -> target fires only if its cf beats
+        max(cf from the active sources into target) / T.
+
+        The sources are the cues (``cues_are_inputs``) or every active unit; fixed connections
+        are left out of the maximum when ``fixed_exempt``.
+        """
+        if len(sources) == 1 or not candidates:
+            return candidates
+        rows = np.fromiter(sources, dtype=np.intp, count=len(sources))
+        targets = np.array(sorted({i for _s, i in candidates}), dtype=np.intp)
+        column = self._cf[np.ix_(rows, targets)]
+        if self.params.fixed_exempt:
+            column = np.where(self._fixed[np.ix_(rows, targets)], 0.0, column)
+        best = dict(zip(targets.tolist(), column.max(axis=0).tolist(), strict=True))
+        cf, T = self._cf, self.params.T
+        return [(s, i) for s, i in candidates if float(cf[s, i]) > best[i] / T]
 
     def _schedule(self, cue: int) -> Schedule:
         sched = self._sched.get(cue)
@@ -231,6 +300,8 @@ class Drama:
         return sched
 
     def _build_schedule(self, cue: int) -> Schedule:
+        if self._rows.enabled:
+            return self._rows.schedule(cue, self._tp[cue], self._cf[cue], self._fixed[cue])
         return cue_schedule(self._tp[cue], self._cf[cue], self._fixed[cue], self.params,
                             self._log_decay, self._mem)
 
@@ -238,12 +309,13 @@ class Drama:
         """The earliest tick >= clock at which some connection could fire, if any."""
         best: int | None = None
         sources: list[tuple[int, Schedule]] = []
-        for u in set(self._input_tick) | set(self._excite_tick):
+        newest = self._newest() if self._fixed_out or not self.params.cues_are_inputs else {}
+        for u, last in newest.items():
             if u in self._fixed_out:
-                last = max(self._input_tick.get(u, -1), self._excite_tick.get(u, -1))
                 sources.append((last, self._fixed_out[u]))
         if recall:
-            sources += [(t, self._schedule(c)) for c, t in self._input_tick.items()]
+            cues = self._input_tick if self.params.cues_are_inputs else newest
+            sources += [(t, self._schedule(c)) for c, t in cues.items()]
         for last, sched in sources:
             k = bisect_left(sched.ages, self.clock - last)
             if k < len(sched.ages):
@@ -253,24 +325,40 @@ class Drama:
         return best
 
     # ----------------------------------------------------------------------- learning
+    def _partners(self, now: int) -> dict[int, int]:
+        """The units a new input associates with, and the tick each was activated."""
+        if self.params.inputs_associate:
+            traced = dict(self._input_tick)
+            for u, t in self._echo_tick.items():
+                if t > traced.get(u, -1):
+                    traced[u] = t
+        else:
+            traced = self._newest()
+        if self._lag:  # kept one tick longer for eq. 4; association needs y(t) > floor
+            traced = {u: t for u, t in traced.items() if now - t <= self._mem}
+        return traced
+
     def _associate(self, now: int, new: list[int]) -> None:
-        """Eq. 1-2 for every pair (new input, input-traced unit), in both directions."""
+        """Eq. 1-2 for every pair (new input, partner), in both directions."""
         fresh = set(new)
-        traced = sorted(self._input_tick)
+        partners = self._partners(now)
+        traced = sorted(partners)
         src: list[int] = []
         dst: list[int] = []
         ages: list[int] = []
         for i in new:
-            partners = [j for j in traced if j != i and (j not in fresh or j > i)]
-            src += partners
-            dst += [i] * len(partners)
-            ages += [now - self._input_tick[j] for j in partners]
+            pairs = [j for j in traced if j != i and (j not in fresh or j > i)]
+            src += pairs
+            dst += [i] * len(pairs)
+            ages += [now - partners[j] for j in pairs]
         if not src:
             return
-        ratio = self._pow[np.array(ages, dtype=np.intp)]  # y_j / y_i, y_i = 1: sample j -> i
+        ratio = self._pow[np.array(ages, dtype=np.intp)]  # y_j / y_i (y_i = 1)
+        forward, backward = (ratio, 1.0 / ratio) if self.params.flip_ratio else (
+            1.0 / ratio, ratio)
         js, is_ = np.array(src, dtype=np.intp), np.array(dst, dtype=np.intp)
         self._learn(np.concatenate((js, is_)), np.concatenate((is_, js)),
-                    np.concatenate((ratio, 1.0 / ratio)))
+                    np.concatenate((forward, backward)))
         for k in fresh.union(src):
             self._sched.pop(k, None)
 
@@ -282,6 +370,8 @@ class Drama:
             slots = self._slots
             slots[:, src, dst] = associate(slots[:, src, dst], sample, self.params,
                                            self._log_decay)
+            if self._rows.enabled:
+                self._rows.changed(src.tolist(), dst.tolist())
 
     def _slot_matrices(self) -> Slots:
         """The four per-connection matrices (views, not copies)."""
@@ -293,20 +383,22 @@ class Drama:
     ) -> None:
         """Wire a predefined connection: ``dst`` fires ``delay`` ticks after ``src`` does.
 
-        Fixed connections are never changed by learning, bypass the winner-take-all and are
-        driven by any active source (input or excitation). tp = decay ** delay.
+        Fixed connections are never changed by learning and are driven by any active source
+        (input, echo or excitation); with ``fixed_exempt`` they bypass the winner-take-all.
+        tp = decay ** delay (as printed, decay ** (delay - 1): eq. 4 reads y(t-1)).
         """
         s, d = self._unit(src), self._unit(dst)
         if s == d:
             raise ValidationError("a fixed connection needs two different units")
-        if isinstance(delay, bool) or not isinstance(delay, int) or not 0 <= delay <= self._mem:
-            raise ValidationError(f"fixed delay must be an int in 0..{self._mem}, got {delay!r}")
+        low, high = self._lag, self._mem + self._lag
+        if isinstance(delay, bool) or not isinstance(delay, int) or not low <= delay <= high:
+            raise ValidationError(f"fixed delay must be an int in {low}..{high}, got {delay!r}")
         value = self.params.fixed_cf if cf is None else float(cf)
         if not (value > 0 and math.isfinite(value)):
             raise ValidationError(f"fixed cf must be positive, got {cf!r}")
         for m in self._slot_matrices():
             m[s, d] = 0.0
-        self._tp[s, d] = self.params.decay**delay
+        self._tp[s, d] = self.params.decay ** (delay - self._lag)
         self._cf[s, d] = value
         self._fixed[s, d] = True
         self._derived_changed()
@@ -356,8 +448,9 @@ class Drama:
 
     def _derived_changed(self) -> None:
         self._sched.clear()
-        wiring = drama_io.fixed_wiring(self._tp, self._fixed, self._log_decay)
-        self._fixed_out = {src: Schedule.of(fire) for src, fire in wiring.items()}
+        self._rows.clear()
+        self._fixed_out = fixed_schedules(self._tp, self._fixed, self.params, self._log_decay,
+                                          self._mem)
 
     # ------------------------------------------------------- export, state, inspection
     def export_params(self) -> dict[str, Any]:
@@ -404,7 +497,9 @@ class Drama:
         twin._tp, twin._cf, twin._tp_alt, twin._cf_alt = twin._slots
         twin._fixed, twin._blocked = self._fixed.copy(), self._blocked.copy()
         twin._input_tick, twin._excite_tick = dict(self._input_tick), dict(self._excite_tick)
+        twin._echo_tick = dict(self._echo_tick)
         twin._sched, twin._fixed_out = dict(self._sched), dict(self._fixed_out)
+        twin._rows = self._rows.copy()
         return twin
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Drama:
@@ -416,3 +511,4 @@ def _stamp(trace: dict[int, int], units: Iterable[int], now: int) -> None:
     for unit in units:
         trace.pop(unit, None)
         trace[unit] = now
+

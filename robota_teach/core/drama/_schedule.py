@@ -4,10 +4,17 @@ A *schedule* maps an age of the source (ticks since it fired) to the targets tha
 age. Fixed connections have one from their delays; a cue's learned connections have one built
 from its row of tp and cf, rebuilt only when that row changes, so a tick costs a dictionary
 lookup per active unit instead of a scan of the matrices.
+
+Eq. 4 fires target i from source j when ``|tp_ij - y_j| < e``. A connection's *offset* is the
+age of the source at which that holds exactly, ``log(tp) / log(decay)``; the tolerance then
+selects the integer ages around it (relative, in ticks, or the printed absolute bound on the
+activation). As printed, G reads ``y_j(t-1)``, so every age is one tick later (``lag``).
 """
 
 from __future__ import annotations
 
+import math
+from bisect import bisect_left, bisect_right
 from typing import NamedTuple
 
 import numpy as np
@@ -35,33 +42,145 @@ NOTHING = Schedule((), {})
 
 def cue_schedule(tp_row: FloatArray, cf_row: FloatArray, fixed_row: npt.NDArray[np.bool_],
                  params: DramaParams, log_decay: float, memory: int) -> Schedule:
-    """When (at which age of the cue) each winning learned target of the cue fires.
+    """When (at which age of the cue) each candidate learned target of the cue fires.
 
-    Winners: learned connections whose cf beats the cue's strongest one divided by T (the
-    winner-take-all of eq. 4, taken over the cue's own connections). Signed delays
-    s = log(tp) / log(decay): s > 0 forward (the target followed the cue), s < 0 backward (it
-    preceded the cue). If any winner is backward the cue recalls its whole episode in its
-    original order, from the oldest element, starting one tick after the cue:
-    offset = s - min(s) + 1. Otherwise targets fire when the cue's age equals s, which is
-    eq. 4 read literally.
+    Candidates: the learned connections with cf > 0; with ``cue_wta``, only those whose cf
+    beats the cue's strongest one divided by T (a winner-take-all over the cue's own
+    connections). Without ``replay_episode`` a target fires where eq. 4 holds for its tp.
+    With it, targets fire by their signed temporal delay s (s > 0: the target followed the
+    cue; s < 0: it preceded it): if any candidate is backward the cue recalls its whole
+    episode in its original order, from the oldest element, one tick after the cue
+    (offset = s - min(s) + 1); otherwise each target fires at s.
     """
     idx = np.flatnonzero((cf_row > 0) & ~fixed_row)
     if idx.size == 0:
         return NOTHING
-    cf = cf_row[idx]
-    win = idx[cf > cf.max() / params.T]
-    s = np.log(tp_row[win]) / log_decay
-    offsets = s - s.min() + 1.0 if s.min() < 0 else s
-    return Schedule.of(group_by_tick(win, offsets, params.e, memory))
+    win = idx
+    if params.cue_wta:
+        cf = cf_row[idx]
+        win = idx[cf > cf.max() / params.T]
+    offsets = np.log(tp_row[win]) / log_decay
+    if params.replay_episode:
+        s = offsets if params.flip_ratio else -offsets
+        offsets = s - s.min() + 1.0 if s.min() < 0 else s
+    return Schedule.of(firing_ages(win, offsets, params, log_decay, memory))
 
 
-def group_by_tick(
-    targets: IntArray, offsets: FloatArray, e: float, memory: int
-) -> dict[int, tuple[int, ...]]:
-    """Eq. 4, first condition, in ticks: target fires at the integer k with -e <= k - o < e."""
-    ticks = np.ceil(offsets - e)
-    hit = (ticks < offsets + e) & (ticks >= 0) & (ticks <= memory)
-    ticks, chosen = ticks[hit].astype(np.intp), targets[hit]
+class RowCache:
+    """Cue schedules kept up to date connection by connection, when that is possible.
+
+    Without ``cue_wta`` and ``replay_episode`` (the printed eq. 4) the ages at which a target
+    fires depend on its own tp only, so an association that changes a few connections of a row
+    recomputes those few, not the whole row. That keeps the printed network, whose activity
+    can spread to every unit on every tick, affordable.
+    """
+
+    def __init__(self, params: DramaParams, log_decay: float, memory: int) -> None:
+        self.params, self.log_decay, self.memory = params, log_decay, memory
+        self.enabled = not (params.cue_wta or params.replay_episode)
+        self.rising = [-math.exp(k * log_decay) for k in range(memory + 1)]
+        self.rows: dict[int, dict[int, tuple[int, ...]]] = {}
+        self.dirty: dict[int, set[int]] = {}
+
+    def copy(self) -> RowCache:
+        twin = RowCache.__new__(RowCache)
+        twin.__dict__.update(self.__dict__)
+        twin.rows = {r: dict(t) for r, t in self.rows.items()}
+        twin.dirty = {r: set(t) for r, t in self.dirty.items()}
+        return twin
+
+    def clear(self) -> None:
+        self.rows.clear()
+        self.dirty.clear()
+
+    def changed(self, rows: list[int], targets: list[int]) -> None:
+        for row, target in zip(rows, targets, strict=True):
+            if row in self.rows:
+                self.dirty.setdefault(row, set()).add(target)
+
+    def schedule(self, cue: int, tp_row: FloatArray, cf_row: FloatArray,
+                 fixed_row: npt.NDArray[np.bool_]) -> Schedule:
+        ages = self.rows.get(cue)
+        if ages is None:
+            ages = self.rows[cue] = {}
+            todo: set[int] = set(np.flatnonzero((cf_row > 0) & ~fixed_row).tolist())
+        else:
+            todo = self.dirty.pop(cue, set())
+        for target in todo:
+            if cf_row[target] > 0 and not fixed_row[target]:
+                ages[target] = self.ages_of(math.log(float(tp_row[target])) / self.log_decay)
+            else:
+                ages.pop(target, None)
+        fire: dict[int, list[int]] = {}
+        for target, when in ages.items():
+            for age in when:
+                fire.setdefault(age, []).append(target)
+        return Schedule.of({age: tuple(sorted(t)) for age, t in fire.items()})
+
+    def ages_of(self, offset: float) -> tuple[int, ...]:
+        """The source ages (lag included) at which a connection with this offset fires."""
+        p, lag = self.params, self.params.lag
+        if p.relative_e:
+            k = math.ceil(offset - p.e)
+            ok = k < offset + p.e and 0 <= k <= self.memory
+            return (k + lag,) if ok else ()
+        tp = math.exp(offset * self.log_decay)
+        first = bisect_right(self.rising, -(tp + p.e))
+        stop = bisect_left(self.rising, -(tp - p.e))
+        return tuple(range(first + lag, stop + lag))
+
+
+def fixed_schedules(tp: FloatArray, fixed: npt.NDArray[np.bool_], params: DramaParams,
+                    log_decay: float, memory: int) -> dict[int, Schedule]:
+    """Source -> schedule of its fixed connections (predefined knowledge)."""
+    off = fixed.copy()
+    np.fill_diagonal(off, False)
+    out: dict[int, Schedule] = {}
+    for src in np.flatnonzero(off.any(axis=1)).tolist():
+        targets = np.flatnonzero(off[src])
+        offsets = np.log(tp[src, targets]) / log_decay
+        if params.relative_e:  # fixed delays are whole ticks: fire at the recorded one
+            offsets = np.round(offsets)
+        out[src] = Schedule.of(firing_ages(targets, offsets, params, log_decay, memory))
+    return out
+
+
+def firing_ages(targets: IntArray, offsets: FloatArray, params: DramaParams, log_decay: float,
+                memory: int) -> dict[int, tuple[int, ...]]:
+    """Eq. 4, first condition: the source ages at which each target fires, grouped by age.
+
+    Relative: the integer ages k with ``-e <= k - offset < e``. Absolute (as printed): the k
+    with ``|decay**offset - decay**k| < e``. Only k <= memory (the source must be active);
+    the ages returned include the lag of the printed ``y_j(t-1)``.
+    """
+    if params.relative_e:
+        ticks = np.ceil(offsets - params.e)
+        hit = (ticks < offsets + params.e) & (ticks >= 0) & (ticks <= memory)
+        ages, chosen = ticks[hit].astype(np.intp), targets[hit]
+    else:
+        ages, chosen = _absolute_ages(targets, offsets, params.e, log_decay, memory)
+    return _group(ages + params.lag, chosen)
+
+
+def _absolute_ages(targets: IntArray, offsets: FloatArray, e: float, log_decay: float,
+                   memory: int) -> tuple[IntArray, IntArray]:
+    """Every k in 0..memory with |decay**offset - decay**k| < e, for each target.
+
+    decay**k falls with k, so the ages of one target are a run: from the first k with
+    decay**k < tp + e to the last with decay**k > tp - e.
+    """
+    rising = -np.exp(np.arange(memory + 1) * log_decay)  # -decay**k, increasing in k
+    tp = np.exp(offsets * log_decay)
+    first = np.searchsorted(rising, -(tp + e), side="right")
+    stop = np.searchsorted(rising, -(tp - e), side="left")
+    counts = np.maximum(stop - first, 0)
+    rows = np.repeat(np.arange(len(targets)), counts)
+    starts = np.repeat(first - np.cumsum(counts) + counts, counts)
+    ages = np.arange(rows.size) + starts
+    return ages.astype(np.intp), targets[rows]
+
+
+def _group(ticks: IntArray, chosen: IntArray) -> dict[int, tuple[int, ...]]:
     order = np.lexsort((chosen, ticks))
     ticks, chosen = ticks[order], chosen[order]
     ages, starts = np.unique(ticks, return_index=True)

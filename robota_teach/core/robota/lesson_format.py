@@ -11,7 +11,7 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from robota_teach.core.drama import DramaParams
+from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.robota.units import (
     DEFAULT_KEYS,
@@ -66,7 +66,15 @@ class Lesson:
     teaching: Teaching
     items: tuple[Item, ...]
     vocabulary: dict[str, int] = field(default_factory=dict)
-    drama: dict[str, Any] = field(default_factory=dict)  # DRAMA parameter overrides
+    drama: dict[str, Any] = field(default_factory=dict)  # preset and parameter overrides
+
+    @property
+    def drama_preset(self) -> str:
+        return str(self.drama.get("preset", DEFAULT_PRESET))
+
+    @property
+    def drama_overrides(self) -> dict[str, Any]:
+        return {k: v for k, v in self.drama.items() if k != "preset"}
 
 
 class _Where:
@@ -132,7 +140,8 @@ def parse_lesson(text: str, filename: str = "lesson.toml") -> Lesson:
     if not isinstance(drama, dict):
         raise where.error(None, 0, "drama", "must be a table of DRAMA parameters")
     try:
-        DramaParams.from_dict(dict(drama))
+        overrides = {k: v for k, v in drama.items() if k != "preset"}
+        DramaParams.preset(drama.get("preset", DEFAULT_PRESET), overrides)
     except ValidationError as exc:
         raise where.error("drama", 0, None, str(exc)) from None
     return Lesson(name, str(data.get("description", "")), keys, seed, teaching, tuple(items),

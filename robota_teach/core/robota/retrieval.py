@@ -2,7 +2,10 @@
 
 Retrieval is the network's own side-effect-free query (``Drama.retrieve``): the trigger's
 units are presented to a quiet copy of the dynamic state with learning off, and every unit the
-network fires is listed with its offset in ticks from the trigger.
+network fires is listed with its offset in ticks from the trigger. With the printed absolute
+tolerance of eq. 4 one connection can hold its target on over several consecutive ticks; that
+is one activation, listed at its onset, as an event detector would forward it. (With the
+relative tolerance a connection fires on one tick only, and every firing is listed.)
 """
 
 from __future__ import annotations
@@ -25,7 +28,11 @@ class Score:
 
 def retrieve(net: Any, trigger: list[str], max_ticks: int = DEFAULT_MAX_TICKS
              ) -> list[tuple[int, str]]:
-    return network.retrieve(net, trigger, max_ticks)
+    fired = network.retrieve(net, trigger, max_ticks)
+    if network.relative_tolerance(net):
+        return fired
+    on_at = {(tick, unit) for tick, unit in fired}
+    return [(tick, unit) for tick, unit in fired if (tick - 1, unit) not in on_at]
 
 
 def score(

@@ -1,14 +1,15 @@
-"""The noisy demonstrator's noise model.
+"""The noisy demonstrator: the one noise model of every Robota lesson, test and benchmark.
 
 Each act of a trial (a movement, a touch, a tilt, a key press) is corrupted with probability
-``rate``, independently. A corrupted act suffers one fault, chosen with equal odds among those
-that apply to it (a key press: all three; any other act: ``extra`` or ``jitter``):
+``rate``, independently. A corrupted act suffers one of four faults, equally likely:
 
-- ``wrong``: a wrong key is pressed instead (any other key of the keyboard);
-- ``extra``: it is kept, and a spurious extra movement (one of the four, at random) is made at
+- ``wrong``: another act of its kind is made instead (another key, movement or switch; a tilt
+  becomes a touch of a random switch, the doll having only two postures);
+- ``dropped``: the act is not made at all;
+- ``extra``: it is made, and a spurious movement (one of the four, at random) is made too, at
   a tick drawn uniformly over the trial (from its first act to its last);
 - ``jitter``: its tick is moved by a non-zero amount drawn uniformly from
-  ``-MAX_JITTER..MAX_JITTER`` ticks.
+  ``-MAX_JITTER..MAX_JITTER`` ticks (0.15 s at most).
 
 Randomness comes only from the numpy Generator passed in. Acts pushed onto an occupied tick
 are later moved to the next free tick by the world (the demonstrator does one thing a tick).
@@ -30,7 +31,7 @@ from robota_teach.core.robota.events import (
 from robota_teach.core.robota.units import MOVES, SWITCHES
 
 MAX_JITTER = 3
-FAULTS = ("wrong", "extra", "jitter")
+FAULTS = ("wrong", "dropped", "extra", "jitter")
 
 TimedAct = tuple[int, DomainEvent]
 
@@ -47,14 +48,13 @@ def corrupt(
         if rng.random() >= rate:
             out.append((tick, act))
             continue
-        faults = FAULTS if isinstance(act, KeyPressed) else FAULTS[1:]
-        fault = faults[int(rng.integers(len(faults)))]
+        fault = FAULTS[int(rng.integers(len(FAULTS)))]
         if fault == "wrong":
             out.append((tick, _wrong(act, keys, rng)))
         elif fault == "extra":
             when = int(rng.integers(first, last + 1))
             out += [(tick, act), (when, DemonstratorMoved(_pick(MOVES, rng)))]
-        else:
+        elif fault == "jitter":
             shift = int(rng.integers(1, MAX_JITTER + 1)) * (1 if rng.random() < 0.5 else -1)
             out.append((max(0, tick + shift), act))
     return sorted(out, key=lambda item: item[0])

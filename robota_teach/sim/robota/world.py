@@ -3,8 +3,10 @@
 Data flow of one act: the demonstrator's act -> the body's sensor bits -> the detectors forward
 the changes as ``SensorChanged`` events -> rising bits are presented to the network (through
 the same fold the store is projected with) -> units the network fires drive the motors and the
-loudspeaker -> ``ActuatorChanged`` / ``SoundPlayed`` events. Every act takes one tick (the
-demonstrator does one thing a tick); network edits and lesson bookkeeping take none.
+loudspeaker -> ``ActuatorChanged`` / ``SoundPlayed`` events; a motor bit rising is reported
+back to the network as an input of the same tick (when the session has ``motor_inputs``).
+Every act takes one tick (the demonstrator does one thing a tick); network edits and lesson
+bookkeeping take none.
 
 ``replay`` rebuilds a world from a stored stream by re-applying its acts and checks that the
 regenerated events equal the stored ones. ``to_state`` / ``resume`` write and restore a
@@ -209,7 +211,9 @@ class RobotaWorld:
     def _write(self, writes: list[BitWrite]) -> None:
         for tick, unit, value in self.detectors.forward(writes):
             if modality(unit) == "motor":
-                self._emit(tick, ActuatorChanged(unit, value, tick))
+                moved = ActuatorChanged(unit, value, tick)
+                self._emit(tick, moved)
+                fold.apply_event(self.fold, moved, tick)  # echoed when motors are inputs
             else:
                 self._emit(tick, SensorChanged(unit, value, tick))
 

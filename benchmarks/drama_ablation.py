@@ -1,0 +1,113 @@
+"""Ablation of the DRAMA reconstruction: which deviation from the printed equations buys what.
+
+Runs the paper's two Robota experiments and the 30% noise experiment once per configuration:
+the ``paper`` preset (equations 1-4 as printed), the paper preset with each named deviation
+switched on alone, the ``robust`` preset, and the robust preset with each deviation switched
+off alone. Prints one markdown table (the one in docs/drama.md).
+
+- exp 1: the lesson robota-sequences (8 action sequences, each labelled by a key), taught by
+  its checking teacher (at most 3 trials per sequence); success = sequences retrieved by
+  their key in the right order, every delay within one tick.
+- exp 2: the lesson robota-sentences (10 four-word sentences); success = sentences retrieved
+  by their percept in grammatical order, every delay within one tick.
+- noise: both lessons at 30% noise (the noise model of docs/robota-sim.md), checking teacher
+  with at most 10 trials per item, seeds 0..SEEDS-1; success = items right over items taught.
+
+Sessions are built as ``session new --drama PRESET`` builds them (motors as network inputs).
+Run: ``python3 benchmarks/drama_ablation.py [SEEDS]`` (default 6 seeds, about a minute).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import robota_teach.core.all_events  # noqa: F401
+from robota_teach.app.robota import settings_for
+from robota_teach.core.drama import DEVIATIONS, DramaParams
+from robota_teach.core.robota.lesson_format import Lesson, parse_lesson
+from robota_teach.core.robota.retrieval import retrieve, score
+from robota_teach.core.robota.units import trigger_units
+from robota_teach.core.session import SessionStarted
+from robota_teach.sim.robota.teacher import teach
+from robota_teach.sim.robota.world import RobotaWorld
+
+LESSONS = Path(__file__).resolve().parent.parent / "robota_teach" / "lessons"
+NOISE = 0.3
+
+
+def lesson(name: str) -> Lesson:
+    path = LESSONS / f"{name}.toml"
+    return parse_lesson(path.read_text(), path.name)
+
+
+def taught(base: Lesson, preset: str, drama: dict[str, Any], seed: int, noise: float,
+           max_trials: int) -> tuple[int, int, int]:
+    """(items right, items taught, most trials any item needed) for one teaching."""
+    plan = dataclasses.replace(base.teaching, noise=noise, max_trials=max_trials)
+    settings = settings_for(base.keys, drama, preset)
+    world = RobotaWorld(SessionStarted("a", "robota", seed, settings=settings))
+    effort = teach(world, dataclasses.replace(base, teaching=plan), np.random.default_rng(seed))
+    right = 0
+    for item in base.items:
+        got = retrieve(world.net, trigger_units(item.trigger, world.keys))
+        right += score(item.targets, item.delays, got, item.kind).correct
+    return right, len(base.items), int(effort["max_trials_per_item"])
+
+
+def row(preset: str, drama: dict[str, Any], seeds: int) -> dict[str, Any]:
+    seq, sent = lesson("robota-sequences"), lesson("robota-sentences")
+    e1 = taught(seq, preset, drama, seq.seed, 0.0, seq.teaching.max_trials)
+    e2 = taught(sent, preset, drama, sent.seed, 0.0, sent.teaching.max_trials)
+    right = total = 0
+    for seed in range(seeds):
+        for base in (seq, sent):
+            r, t, _most = taught(base, preset, drama, seed, NOISE, 10)
+            right, total = right + r, total + t
+    return {"exp1": e1, "exp2": e2, "noise": (right, total)}
+
+
+def configurations() -> list[tuple[str, str, dict[str, Any]]]:
+    """(label, preset, overrides) of every row, in table order."""
+    rows: list[tuple[str, str, dict[str, Any]]] = [("paper", "paper", {})]
+    robust = DramaParams.preset("robust")
+    for name in DEVIATIONS:
+        extra: dict[str, Any] = {name: True}
+        if name == "relative_e":  # the tolerance changes unit with the reading
+            extra["e"] = robust.e
+        rows.append((f"paper + {name}", "paper", extra))
+    rows.append(("robust", "robust", {}))
+    paper = DramaParams.preset("paper")
+    for name in DEVIATIONS:
+        extra = {name: False}
+        if name == "relative_e":
+            extra["e"] = paper.e
+        rows.append((f"robust - {name}", "robust", extra))
+    return rows
+
+
+def cell(result: tuple[int, ...]) -> str:
+    return f"{result[0]}/{result[1]}"
+
+
+def main() -> None:
+    seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 6
+    print(f"noise: {NOISE:.0%}, seeds 0..{seeds - 1}, both lessons, <= 10 trials per item\n")
+    print("| configuration | exp 1 (8 sequences) | exp 2 (10 sentences) | 30% noise | noise rate |")
+    print("|---|---|---|---|---|")
+    started = time.perf_counter()
+    for label, preset, extra in configurations():
+        result = row(preset, extra, seeds)
+        right, total = result["noise"]
+        print(f"| {label} | {cell(result['exp1'])} | {cell(result['exp2'])} | "
+              f"{right}/{total} | {right / total:.2f} |", flush=True)
+    print(f"\n({time.perf_counter() - started:.0f} s)")
+
+
+if __name__ == "__main__":
+    main()
