@@ -83,6 +83,7 @@ class Drama:
         self._sched: dict[int, Schedule] = {}
         self._rows = RowCache(self.params, self._log_decay, self._mem)
         self._fixed_out: dict[int, Schedule] = {}
+        self._busy = False  # the last tick fired something (a cache for ``advance_idle``)
 
     # ----------------------------------------------------------------- names and indices
     def index(self, name: str) -> int:
@@ -135,6 +136,7 @@ class Drama:
             _stamp(self._input_tick, new, now)
             excited = self._excite(now, recall)
         _stamp(self._excite_tick, sorted(excited), now)
+        self._busy = bool(excited)
         if learn and new:
             self._associate(now, new)
         self.clock = now + 1
@@ -181,13 +183,15 @@ class Drama:
         end = self.clock + ticks
         fired: list[tuple[int, int]] = []
         while self.clock < end:
-            nxt = self._next_firing(recall)
-            if nxt is None or nxt >= end:
-                self._prune(end - 1)
-                self.clock = end
-                break
-            self.clock = max(self.clock, nxt)
-            fired.extend((nxt, u) for u in self.tick((), learn=False, recall=recall))
+            if not self._busy:  # after a tick that fired, the next is just as likely to
+                nxt = self._next_firing(recall)
+                if nxt is None or nxt >= end:
+                    self._prune(end - 1)
+                    self.clock = end
+                    break
+                self.clock = max(self.clock, nxt)
+            now = self.clock
+            fired.extend((now, u) for u in self.tick((), learn=False, recall=recall))
             if until_firing and fired:
                 break
         return fired
@@ -263,35 +267,36 @@ class Drama:
             assert newest is not None
             wired = [(u, i) for u, last in newest.items() if u in self._fixed_out
                      for i in self._fixed_out[u].fire.get(now - last, ())]
-            out.update(i for _u, i in (wired if p.fixed_exempt else self._winners(wired,
-                                                                                 newest)))
+            out.update([i for _u, i in wired] if p.fixed_exempt
+                       else self._winners(wired, newest))
         if recall:
             cues = self._input_tick if p.cues_are_inputs else newest
             assert cues is not None
             learned = [(c, i) for c, t in cues.items()
                        for i in self._schedule(c).fire.get(now - t, ())]
             if learned:
-                out.update(i for _c, i in self._winners(learned, cues))
+                out.update(self._winners(learned, cues))
         return out
 
     def _winners(self, candidates: list[tuple[int, int]], sources: dict[int, int]
-                 ) -> list[tuple[int, int]]:
-        """Eq. 4, second condition: src -> target fires only if its cf beats
-        max(cf from the active sources into target) / T.
+                 ) -> list[int]:
+        """Eq. 4, second condition: the targets of the candidate connections src -> target
+        whose cf beats max(cf from the active sources into target) / T.
 
         The sources are the cues (``cues_are_inputs``) or every active unit; fixed connections
         are left out of the maximum when ``fixed_exempt``.
         """
         if len(sources) == 1 or not candidates:
-            return candidates
+            return [i for _s, i in candidates]
+        pairs = np.array(candidates, dtype=np.intp)
         rows = np.fromiter(sources, dtype=np.intp, count=len(sources))
-        targets = np.array(sorted({i for _s, i in candidates}), dtype=np.intp)
+        targets, where = np.unique(pairs[:, 1], return_inverse=True)
         column = self._cf[np.ix_(rows, targets)]
         if self.params.fixed_exempt:
             column = np.where(self._fixed[np.ix_(rows, targets)], 0.0, column)
-        best = dict(zip(targets.tolist(), column.max(axis=0).tolist(), strict=True))
-        cf, T = self._cf, self.params.T
-        return [(s, i) for s, i in candidates if float(cf[s, i]) > best[i] / T]
+        best = column.max(axis=0)
+        wins = self._cf[pairs[:, 0], pairs[:, 1]] > best[where] / self.params.T
+        return pairs[wins, 1].tolist()
 
     def _schedule(self, cue: int) -> Schedule:
         sched = self._sched.get(cue)
@@ -500,6 +505,8 @@ class Drama:
         twin._echo_tick = dict(self._echo_tick)
         twin._sched, twin._fixed_out = dict(self._sched), dict(self._fixed_out)
         twin._rows = self._rows.copy()
+        if twin._rows.enabled:  # those schedules share the original's row cache
+            twin._sched = {}
         return twin
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Drama:

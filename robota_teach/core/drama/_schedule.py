@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from bisect import bisect_left, bisect_right
+from collections.abc import Collection, Mapping
 from typing import NamedTuple
 
 import numpy as np
@@ -30,10 +31,10 @@ class Schedule(NamedTuple):
     """What a source fires: ``fire[age]`` = targets at that age of the source; ``ages`` sorted."""
 
     ages: tuple[int, ...]
-    fire: dict[int, tuple[int, ...]]
+    fire: Mapping[int, Collection[int]]
 
     @classmethod
-    def of(cls, fire: dict[int, tuple[int, ...]]) -> Schedule:
+    def of(cls, fire: Mapping[int, Collection[int]]) -> Schedule:
         return cls(tuple(sorted(fire)), fire)
 
 
@@ -71,51 +72,58 @@ class RowCache:
 
     Without ``cue_wta`` and ``replay_episode`` (the printed eq. 4) the ages at which a target
     fires depend on its own tp only, so an association that changes a few connections of a row
-    recomputes those few, not the whole row. That keeps the printed network, whose activity
-    can spread to every unit on every tick, affordable.
+    updates those few, not the whole row. That keeps the printed network, whose activity can
+    spread to every unit on every tick, affordable. The schedules handed out share the cache's
+    sets: a holder must drop a row's schedule when the row changes (the network does).
     """
 
     def __init__(self, params: DramaParams, log_decay: float, memory: int) -> None:
         self.params, self.log_decay, self.memory = params, log_decay, memory
         self.enabled = not (params.cue_wta or params.replay_episode)
         self.rising = [-math.exp(k * log_decay) for k in range(memory + 1)]
-        self.rows: dict[int, dict[int, tuple[int, ...]]] = {}
+        self.ages: dict[int, dict[int, tuple[int, ...]]] = {}  # row -> target -> ages
+        self.fires: dict[int, dict[int, set[int]]] = {}  # row -> age -> targets
         self.dirty: dict[int, set[int]] = {}
 
     def copy(self) -> RowCache:
         twin = RowCache.__new__(RowCache)
         twin.__dict__.update(self.__dict__)
-        twin.rows = {r: dict(t) for r, t in self.rows.items()}
+        twin.ages = {r: dict(t) for r, t in self.ages.items()}
+        twin.fires = {r: {a: set(t) for a, t in f.items()} for r, f in self.fires.items()}
         twin.dirty = {r: set(t) for r, t in self.dirty.items()}
         return twin
 
     def clear(self) -> None:
-        self.rows.clear()
+        self.ages.clear()
+        self.fires.clear()
         self.dirty.clear()
 
     def changed(self, rows: list[int], targets: list[int]) -> None:
         for row, target in zip(rows, targets, strict=True):
-            if row in self.rows:
+            if row in self.fires:
                 self.dirty.setdefault(row, set()).add(target)
 
     def schedule(self, cue: int, tp_row: FloatArray, cf_row: FloatArray,
                  fixed_row: npt.NDArray[np.bool_]) -> Schedule:
-        ages = self.rows.get(cue)
-        if ages is None:
-            ages = self.rows[cue] = {}
+        fire = self.fires.get(cue)
+        if fire is None:
+            ages, fire = self.ages[cue], self.fires[cue] = {}, {}
             todo: set[int] = set(np.flatnonzero((cf_row > 0) & ~fixed_row).tolist())
         else:
-            todo = self.dirty.pop(cue, set())
+            ages, todo = self.ages[cue], self.dirty.pop(cue, set())
         for target in todo:
+            for age in ages.pop(target, ()):
+                members = fire[age]
+                members.discard(target)
+                if not members:
+                    del fire[age]
             if cf_row[target] > 0 and not fixed_row[target]:
-                ages[target] = self.ages_of(math.log(float(tp_row[target])) / self.log_decay)
-            else:
-                ages.pop(target, None)
-        fire: dict[int, list[int]] = {}
-        for target, when in ages.items():
-            for age in when:
-                fire.setdefault(age, []).append(target)
-        return Schedule.of({age: tuple(sorted(t)) for age, t in fire.items()})
+                when = self.ages_of(math.log(float(tp_row[target])) / self.log_decay)
+                if when:
+                    ages[target] = when
+                for age in when:
+                    fire.setdefault(age, set()).add(target)
+        return Schedule(tuple(sorted(fire)), fire)
 
     def ages_of(self, offset: float) -> tuple[int, ...]:
         """The source ages (lag included) at which a connection with this offset fires."""
