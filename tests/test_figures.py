@@ -158,3 +158,21 @@ def test_drama_show_titles_the_figure_by_session_and_tick(
     assert (tmp_path / "n.png").stat().st_size > 0
     assert json.loads(result.stdout)["plot"] == str(tmp_path / "n.png")
     assert titles == ["DRAMA network of d1 at tick 11 (0.6 s)"]
+
+
+def test_a_hierarchy_diagram_has_a_row_per_level_and_an_arrow_per_use() -> None:
+    from robota_teach.sim.khepera.plot import draw_hierarchy
+
+    fig = draw_hierarchy({"Top": "behaviour", "Avoid": "task", "Grab": "sequence"},
+                         {"Top": ("Avoid", "Grab", "forward"), "Avoid": ("turn_left",),
+                          "Grab": ("close_gripper", "raise_arm")}, "k: hierarchy")
+    ax = fig.axes[0]
+    nodes = {t.get_text(): t.get_gid() for t in ax.texts if (t.get_gid() or "").startswith("node")}
+    assert nodes == {"Top": "node:behaviour", "Avoid": "node:task", "Grab": "node:sequence",
+                     "forward": "node:primitive", "turn_left": "node:primitive",
+                     "close_gripper": "node:primitive", "raise_arm": "node:primitive"}
+    assert sum(t.get_gid() == "uses" for t in ax.texts) == 6
+    rows = {t.get_text(): t.get_position()[1] for t in ax.texts if t.get_gid() and
+            t.get_gid().startswith("node")}
+    assert rows["Top"] > rows["Avoid"] > rows["Grab"] > rows["forward"]
+    plt.close(fig)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 from robota_teach.app.database import projections_of
@@ -62,6 +63,17 @@ class ExperimentResult:
                 "session": self.session, "robot": self.robot, "reused": self.reused,
                 "effort": self.effort, "evaluation": self.evaluation,
                 "run": self.run.get("run"), "paper": self.experiment.paper}
+
+
+def write_report(store: EventStore, results: list[ExperimentResult], out: Path
+                 ) -> dict[str, Any]:
+    """The report of everything the demo taught, with the evaluations and runs it just made
+    (``robota-teach report`` on the demo's sessions, without evaluating again)."""
+    from robota_teach.app.report import write_reports
+
+    evaluations = {r.session: {**r.evaluation, "run_session": r.run.get("run")}
+                   for r in results}
+    return write_reports(store, [r.session for r in results], out, evaluations=evaluations)
 
 
 def session_name(experiment: Experiment) -> str:

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Annotated, Any
 
 import typer
 from rich.table import Table
 
-from robota_teach.app.demo import NEXT_COMMANDS, ExperimentResult, run_demo
+from robota_teach.app.demo import NEXT_COMMANDS, ExperimentResult, run_demo, write_report
 from robota_teach.cli.context import db_target, get_store
 from robota_teach.cli.framework import console, print_json
 from robota_teach.cli.teach_cmds import progress_bar
@@ -21,6 +22,9 @@ def register(app: typer.Typer) -> None:
 def demo(
     ctx: typer.Context,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    report: Annotated[Path, typer.Option(
+        "--report", help="Directory for the HTML report of every experiment.")] = Path(
+        "robota-teach-report"),
 ) -> None:
     """Teach both robots every built-in experiment, run and evaluate them, and summarise.
 
@@ -29,11 +33,13 @@ def demo(
     store = get_store(ctx)
     with progress_bar("demo") as progress:
         results = run_demo(store, progress)
+    written = write_report(store, results, report)
     if as_json:
         print_json([r.to_dict() for r in results])
         return
     console.print(summary_table(results))
-    console.print(f"\nThe sessions are in {describe(db_target(ctx))}. Next, try:")
+    console.print(f"\nReport of every experiment: {written['index']}")
+    console.print(f"The sessions are in {describe(db_target(ctx))}. Next, try:")
     for command in NEXT_COMMANDS:
         console.print(f"  {command}")
 

@@ -23,6 +23,8 @@ _TABLE = (
     ("evaluate", "teach_cmds", "Measure what a session learned: success rate over trials."),
     ("plot", "teach_cmds",
      "Draw a recorded run again from its stored trajectory (the figure of `run --plot`)."),
+    ("report", "report_cmds",
+     "Write an HTML report per session: effort, memory, evaluation, the paper beside ours."),
     ("status", "status_cmds",
      "Where a teaching session is now: pose and named state, or the doll; what it learned."),
     ("mould", "khepera_cmds",

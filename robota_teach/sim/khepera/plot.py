@@ -9,7 +9,7 @@ wall is one collision), counted as the simulator counts them.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from robota_teach.sim.khepera import body as B
@@ -183,3 +183,49 @@ def run_title(run: str, competence: str, ticks: Sequence[int], tick_s: float = 0
     first, last = (ticks[0], ticks[-1]) if ticks else (0, 0)
     return (f"{run}: {competence}, ticks {first}-{last} "
             f"({(last - first) * tick_s:.1f} s)")
+
+
+LEVEL_ROWS = ("behaviour", "task", "sequence", "primitive")
+LEVEL_COLOURS = {"behaviour": "#f4c2c2", "task": "#c6dbef", "sequence": "#d9f0d3",
+                 "primitive": "#eeeeee"}
+
+
+def draw_hierarchy(levels: Mapping[str, str], uses: Mapping[str, Sequence[str]],
+                   title: str = "") -> Any:
+    """A competence hierarchy: one row per level (behaviours on top, primitives at the
+    bottom), an arrow from each competence to every action it was taught with.
+    ``levels``: label -> level (anything not named is a primitive)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = set(levels) | {a for used in uses.values() for a in used}
+    rows: dict[str, list[str]] = {level: [] for level in LEVEL_ROWS}
+    for name in sorted(names):
+        rows[levels.get(name, "primitive")].append(name)
+    shown = [level for level in LEVEL_ROWS if rows[level]]
+    widest = max(len(rows[level]) for level in shown)
+    fig, ax = plt.subplots(figsize=(max(5.0, 1.9 * widest), 1.2 + 1.1 * len(shown)))
+    at: dict[str, tuple[float, float]] = {}
+    for y, level in enumerate(reversed(shown)):
+        for n, name in enumerate(rows[level]):
+            at[name] = ((n + 0.5) * widest / len(rows[level]), float(y))
+    for parent, used in uses.items():
+        for child in used:
+            ax.annotate("", xy=at[child], xytext=at[parent], gid="uses",
+                        arrowprops={"arrowstyle": "->", "color": "0.4", "lw": 0.9,
+                                    "shrinkA": 12, "shrinkB": 12})
+    for name, (px, py) in at.items():
+        level = levels.get(name, "primitive")
+        ax.text(px, py, name, ha="center", va="center", fontsize=FONT, gid=f"node:{level}",
+                bbox={"boxstyle": "round,pad=0.35", "fc": LEVEL_COLOURS[level], "ec": "0.3"})
+    for y, level in enumerate(reversed(shown)):
+        ax.text(-0.35, y, level, ha="right", va="center", fontsize=FONT, style="italic")
+    ax.set_xlim(-1.4, widest + 0.2)
+    ax.set_ylim(-0.6, len(shown) - 0.4)
+    ax.axis("off")
+    if title:
+        ax.set_title(title, fontsize=FONT + 1)
+    fig.tight_layout()
+    return fig
