@@ -176,3 +176,12 @@ def test_a_hierarchy_diagram_has_a_row_per_level_and_an_arrow_per_use() -> None:
             t.get_gid().startswith("node")}
     assert rows["Top"] > rows["Avoid"] > rows["Grab"] > rows["forward"]
     plt.close(fig)
+
+
+def test_keys_are_in_number_order() -> None:
+    bars = [Bar("key:10", 0, 1), Bar("key:3", 1, 1), Bar("motor:arm_left", 2, 1),
+            Bar("ir:chest_left", 3, 1)]
+    fig = draw_timeline([("t", bars)])
+    assert [t.get_text() for t in fig.axes[0].get_yticklabels()] == \
+        ["ir:chest_left", "key:3", "key:10", "motor:arm_left"]
+    plt.close(fig)

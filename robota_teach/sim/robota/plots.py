@@ -71,7 +71,13 @@ def last_presentation(events: Iterable[Any], units: Sequence[str]) -> int | None
 def _order(units: Iterable[str]) -> list[str]:
     """Units grouped by modality in the network's order, sorted within a group."""
     rank = {m: n for n, m in enumerate(MODALITIES)}
-    return sorted(set(units), key=lambda u: (rank.get(modality(u), len(rank)), u))
+
+    def key(unit: str) -> tuple[int, int, str]:
+        detail = unit.partition(":")[2]
+        return (rank.get(modality(unit), len(rank)), int(detail) if detail.isdigit() else -1,
+                detail)
+
+    return sorted(set(units), key=key)
 
 
 def draw_timeline(panels: Sequence[tuple[str, Sequence[Bar]]], title: str = "") -> Any:
