@@ -24,8 +24,10 @@ def report(
     seed: Annotated[int, typer.Option(help="Evaluation seed.")] = 0,
     as_json: JsonFlag = False,
 ) -> None:
-    """Write a static HTML report per session: teaching effort, memory, evaluation with its
-    figures, and what the paper reports beside what was measured.
+    """Write an HTML report per session: effort, memory, evaluation, the paper beside ours.
+
+    Each page shows the teaching effort, the memory, the evaluation with its figures, and what
+    the paper reports beside what was measured.
 
     Example: robota-teach report demo-tidy-up demo-robota-sequences -o report
     """
