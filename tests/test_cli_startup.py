@@ -52,6 +52,17 @@ def test_a_command_loads_only_its_own_module() -> None:
                 "robota_teach.cli.demo_cmds", "matplotlib", "sklearn"} & loaded
 
 
+def test_a_mould_loads_what_moulding_needs_and_not_the_rest(db_path) -> None:  # type: ignore[no-untyped-def]
+    assert cli(db_path, "session", "new", "k", "--robot", "khepera").exit_code == 0
+    loaded = modules_loaded_by("--db", str(db_path), "mould", "k", "forward", "--times", "2")
+    assert {"robota_teach.app.live_khepera", "robota_teach.sim.khepera.sim"} <= loaded
+    unneeded = {"pydantic", "rich", "matplotlib", "sklearn", "robota_teach.app.khepera_eval",
+                "robota_teach.app.khepera_lessons", "robota_teach.sim.khepera.teachers",
+                "robota_teach.sim.khepera.worldfile", "robota_teach.core.robota.events",
+                "robota_teach.sim.robota.world"}
+    assert sorted(unneeded & loaded) == []
+
+
 def test_help_lists_every_command_and_a_typo_gets_a_suggestion(tmp_path) -> None:  # type: ignore[no-untyped-def]
     listed = cli(tmp_path / "x.db", "--help").stdout
     assert all(f"  {name} " in listed for name in COMMANDS)
