@@ -17,7 +17,8 @@ def register(app: typer.Typer) -> None:
 
 def report(
     ctx: typer.Context,
-    sessions: Annotated[list[str], typer.Argument(help="Teaching sessions to report on.")],
+    sessions: Annotated[list[str], typer.Argument(metavar="SESSION",
+                                                  help="Teaching sessions to report on.")],
     output: Annotated[Path, typer.Option("-o", "--output",
                                          help="Directory to write the pages and figures to.")],
     trials: Annotated[int, typer.Option(help="Evaluation trials per Khepera session.")] = 20,
