@@ -60,6 +60,14 @@ class Database:
         taught.effort = result
         return taught
 
+    def report(self, sessions: builtins.list[str], out: str | Path, trials: int = 20,
+               seed: int = 0) -> dict[str, Any]:
+        """Write an HTML report per session into ``out`` (``robota-teach report``); returns
+        the index and page paths."""
+        from robota_teach.app.report import write_reports
+
+        return write_reports(self.store, list(sessions), Path(out), trials=trials, seed=seed)
+
     def check(self) -> dict[str, Any]:
         """Is the whole database sound? (``robota-teach check``)."""
         from robota_teach.app.integrity import check_database

@@ -185,3 +185,15 @@ def test_memory_at_a_position_is_the_table_then(tmp_path: Path) -> None:
         assert (len(then), len(k.memory("Go"))) == (1, 4)
         assert k.memory().top == "Go"
         assert k.replay()["ok"] is True
+
+
+def test_a_report_from_python_is_the_commands(tmp_path: Path) -> None:
+    with rt.open(tmp_path / "r.db") as db:
+        d = db.sessions.new("d", robot="robota")
+        d.show("hand-left")
+        d.wait(5)
+        d.press(1)
+        written = db.report(["d"], tmp_path / "out")
+    assert written == {"index": str(tmp_path / "out" / "index.html"),
+                       "pages": [str(tmp_path / "out" / "d.html")]}
+    assert "Taught by hand, without a lesson." in (tmp_path / "out" / "d.html").read_text()
