@@ -173,3 +173,25 @@ def test_undo_retracts_the_last_acts_as_the_undo_command_does(tmp_path: Path) ->
     assert [r[1] for r in rows(by_keys, "k1")][-2:] == ["EventsRetracted"] * 2
     assert "Avoid task 1 rows" in seen[0]  # the memory left the two undone moulds out
     verified(by_keys, "k1")
+
+
+def test_quitting_during_an_execution_stores_the_steps_it_ran(tmp_path: Path) -> None:
+    db = tmp_path / "k.db"
+    ok(db, *NEW)
+    for command in TAUGHT:
+        ok(db, *command)
+    drive(db, "k1", ["x", *choose(1), settled, "full_stop", settled, "q"])
+    last = json.loads(rows(db, "k1")[-1][3])
+    assert last["action"] == "Wander" and last["stopped"] is True
+    assert len(last["executed"]) == 2
+    verified(db, "k1")
+
+
+def test_acts_stored_by_a_command_while_the_console_is_open_are_caught_up(
+        tmp_path: Path) -> None:
+    db = tmp_path / "k.db"
+    ok(db, *NEW)
+    drive(db, "k1", ["up", lambda app: ok(db, "mould", "k1", "turn_left") and None, "up"])
+    moulded = [json.loads(r[3])["action"] for r in rows(db, "k1")[1:]]
+    assert moulded == ["forward", "turn_left", "forward"]
+    verified(db, "k1")

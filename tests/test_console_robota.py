@@ -128,3 +128,17 @@ def test_undo_retracts_the_last_act_as_the_undo_command_does(tmp_path: Path) -> 
     assert rows(by_keys, "d1") == rows(by_commands, "d1")
     assert rows(by_keys, "d1")[-1][1] == "EventsRetracted"
     verified(by_keys, "d1")
+
+
+def test_quitting_stores_the_time_that_passed_since_the_last_act(tmp_path: Path) -> None:
+    db = tmp_path / "d.db"
+    ok(db, *NEW)
+
+    def five_ticks(app) -> None:  # noqa: ANN001
+        app.screen.running = True
+        for _ in range(5):
+            app.screen.pass_ticks(1)
+
+    drive(db, "d1", ["3", "full_stop", "full_stop", five_ticks, "q"])
+    assert [(r[1], r[3]) for r in rows(db, "d1")][-1] == ("TicksWaited", '{"ticks":5}')
+    verified(db, "d1")

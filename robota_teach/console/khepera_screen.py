@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from typing import Any
 
@@ -22,6 +21,7 @@ from robota_teach.app.live_khepera import hierarchy_summary
 from robota_teach.console import khepera_view as view
 from robota_teach.console.dialogs import ChoiceDialog, FormDialog, HelpDialog
 from robota_teach.console.events_log import EventLog, stored_message
+from robota_teach.console.khepera_forms import SCAFFOLDS, scaffold_details, scaffold_fields
 from robota_teach.console.stepper import Stepper
 from robota_teach.console.teaching import ActResult, KheperaTeaching
 from robota_teach.core.errors import RobotaTeachError
@@ -54,15 +54,6 @@ LEGEND = [
 EXECUTION_PACE = 0.05
 """Seconds between two primitives of a watched execution (one Khepera tick)."""
 
-SCAFFOLDS = [
-    ("object-place", "place an object"),
-    ("object-remove", "remove an object"),
-    ("lamp-on", "switch the lamp on"),
-    ("lamp-off", "switch the lamp off"),
-    ("robot-move", "move the robot"),
-    ("container-place", "place a container"),
-    ("container-remove", "remove a container"),
-]
 
 CSS = """
 KheperaScreen { layout: vertical; }
@@ -377,47 +368,3 @@ class KheperaScreen(Screen[None]):
         """An execution cut short by quitting is stored with the steps it ran (stopped)."""
         if self.stepper is not None:
             self.stepper.stop()
-
-
-def scaffold_fields(change: str | None, teaching: KheperaTeaching
-                    ) -> list[tuple[str, str, str]] | None:
-    """The form of a scaffold change, prefilled from the world as it is."""
-    pose = teaching.sim.pose
-    spec = teaching.sim.spec
-    ahead_x = pose.x + 8.0 * math.cos(pose.heading)
-    ahead_y = pose.y + 8.0 * math.sin(pose.heading)
-    if change == "object-place":
-        return [("id", "object id", f"obj-{len(spec.objects) + 1}"),
-                ("material", "material (plastic or copper)", "plastic"),
-                ("x", "x (cm)", f"{ahead_x:.1f}"), ("y", "y (cm)", f"{ahead_y:.1f}")]
-    if change == "object-remove":
-        return [("id", "object id", spec.objects[0].id if spec.objects else "")]
-    if change == "robot-move":
-        return [("x", "x (cm)", f"{pose.x:.1f}"), ("y", "y (cm)", f"{pose.y:.1f}"),
-                ("heading_deg", "heading (degrees)", f"{math.degrees(pose.heading):.0f}")]
-    if change == "container-place":
-        return [("name", "name (basket or cupboard)", "basket"),
-                ("x", "x (cm)", f"{ahead_x:.1f}"), ("y", "y (cm)", f"{ahead_y:.1f}"),
-                ("barcode", "bar widths, e.g. 3,1,3 (empty: the default)", "")]
-    if change == "container-remove":
-        return [("name", "container name",
-                 spec.containers[0].name if spec.containers else "basket")]
-    return None
-
-
-def scaffold_details(change: str, answer: dict[str, str]) -> dict[str, Any]:
-    """Event details from a scaffold form, built by the very function ``scaffold`` uses."""
-    from robota_teach.cli.khepera_cmds import scaffold_details as from_arguments
-    from robota_teach.core.errors import ValidationError
-
-    def number(key: str) -> float | None:
-        if key not in answer:
-            return None
-        try:
-            return float(answer[key])
-        except ValueError:
-            raise ValidationError(f"{key} must be a number, got {answer[key]!r}") from None
-
-    return from_arguments(change, None, answer.get("id"), answer.get("material"),
-                          answer.get("name"), number("x"), number("y"), number("heading_deg"),
-                          answer.get("barcode") or None)

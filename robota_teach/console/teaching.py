@@ -50,8 +50,10 @@ class Teaching:
                                       until_version=infos[-1].version)
 
     def run(self, call: Callable[[], Any]) -> Any:
-        """Carry out one act; after a refused one, bring the live session back in step."""
+        """Carry out one act, after catching up with whatever another command appended to
+        the session meanwhile; after a refused act, bring the live session back in step."""
         try:
+            self.live.sync()
             return call()
         except RobotaTeachError:
             self.live.sync()
