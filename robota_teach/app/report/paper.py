@@ -60,12 +60,15 @@ PAPER: dict[str, PaperFacts] = {
         ROBOTA, "Experiment 1: eight sequences of arm and head movements, each labelled by "
         "a key",
         (("sequences", "8, on the keyboard's keys"),
-         ("trials to learn one", "1 to 3"),
+         ("trials to learn one", "1 to 3, depending on the precision of the movements"),
+         ("time to teach all eight", "10 to 15 minutes"),
          ("retrieval", "complete success: each key brings back its sequence, in order, with "
           "its delays"))),
     "robota-sentences": PaperFacts(
         ROBOTA, "Experiment 2: proto-sentences of recorded words, retrieved by touch",
-        (("retrieval", "words come back in grammatical order"),
+        (("examples", "\u201cyou touch foot left\u201d (four keys) for the left foot's "
+          "switch; \u201cI move head right\u201d for the head turning right"),
+         ("retrieval", "words come back in grammatical order"),
          ("words", "recorded in the loudspeaker's 2-second slots, one per key"))),
 }
 

@@ -91,6 +91,8 @@ def measured(store: EventStore, info: SessionInfo, evaluation: dict[str, Any]
     effort = dict(completed.effort) if completed is not None else {}
     return [("items", evaluation.get("trials")),
             ("trials to learn one", f"at most {effort.get('max_trials_per_item', '-')}"),
+            ("teaching time", f"{effort['seconds']:.0f} s of robot time" if "seconds" in effort
+             else "-"),
             ("retrieved correctly", f"{evaluation.get('successes')} of "
                                     f"{evaluation.get('trials')}"),
             ("worst delay error", f"{evaluation.get('max_delay_error_ticks')} tick")]
