@@ -70,8 +70,8 @@ def test_the_budget_truncates_and_the_last_step_carries_the_verdict() -> None:
     for n in range(5):
         _, reward, terminated, truncated, info = env.step(1)  # backward
         assert not terminated and truncated == (n == 4)
-    assert reward == (1.0 if info["success"] else 0.0) and "gain_cm" in info["measures"] \
-        or "forward_cm" in info["measures"]
+    assert reward == (1.0 if info["success"] else 0.0)
+    assert info["measures"]["lamp_off_seconds"] + info["measures"]["lamp_on_seconds"] > 0
     with pytest.raises(ValueError, match="not in Discrete"):
         env.step(8)
 
@@ -96,7 +96,7 @@ def assert_agree(env, trial: int, seed: int, trajectory: Trajectory, finished) -
     assert run.poses[:-1] == trajectory.poses and run.poses[-1] == trajectory.end_pose
     assert run.outcome == finished.reason
     assert run.success == finished.summary["success"]
-    assert sum(run.rewards) == (1.0 if run.success and run.outcome in ("steps", "satisfied")
+    assert sum(run.rewards) == (1.0 if run.success and run.outcome in ("steps", "settled")
                                 else 0.0)
 
 

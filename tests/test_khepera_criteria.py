@@ -21,27 +21,27 @@ from robota_teach.core.khepera.criteria import (
     tidy_up,
     tidy_up_copper,
 )
-from robota_teach.core.khepera.trajectory import Trajectory, TrajectoryStep
+from robota_teach.core.khepera.ground_truth import GroundTruth, GroundTruthStep
 
 TICKS = 3  # a discrete move lasts 3 ticks of 50 ms
 
 
 def straight(n: int, lamp_on: bool, cm: float = 1.0, heading: float = 0.0,
              x: float = 10.0, y: float = 30.0, bump_at: int | None = None,
-             turn_every: int = 0) -> Trajectory:
+             turn_every: int = 0) -> GroundTruth:
     """``n`` steps moving ``cm`` along ``heading`` (negative: backwards), turning in place
     every ``turn_every``-th step, with a bump at step ``bump_at``."""
     steps = []
     for i in range(n):
         if turn_every and i % turn_every == turn_every - 1:
-            steps.append(TrajectoryStep("turn_left", x, y, heading, lamp_on, TICKS))
+            steps.append(GroundTruthStep("turn_left", x, y, heading, lamp_on, TICKS))
             continue
         x += cm * math.cos(heading)
         y += cm * math.sin(heading)
         bumped = i == bump_at
-        steps.append(TrajectoryStep("forward" if cm > 0 else "backward", x, y, heading, lamp_on,
+        steps.append(GroundTruthStep("forward" if cm > 0 else "backward", x, y, heading, lamp_on,
                                     TICKS, blocked=bumped, bumped=bumped))
-    return Trajectory((10.0, 30.0, heading), steps=tuple(steps), outcome="steps")
+    return GroundTruth((10.0, 30.0, heading), steps=tuple(steps), outcome="steps")
 
 
 # ---------------------------------------------------------------------- Scared of Light
@@ -66,8 +66,8 @@ def test_a_single_collision_fails_scared_of_light() -> None:
 
 
 def test_turning_in_place_is_not_moving_the_way_the_lamp_says() -> None:
-    spin = Trajectory((10.0, 30.0, 0.0), steps=tuple(
-        TrajectoryStep("turn_left", 10.0, 30.0, 0.087 * i, True, TICKS) for i in range(200)))
+    spin = GroundTruth((10.0, 30.0, 0.0), steps=tuple(
+        GroundTruthStep("turn_left", 10.0, 30.0, 0.087 * i, True, TICKS) for i in range(200)))
     assert not scared_of_light(spin).success
 
 
@@ -81,39 +81,39 @@ def test_scared_of_light_needs_a_net_speed_and_little_wrong_way_travel() -> None
     # Going back and forth: 120 cm forward, 20 cm backward is too much the wrong way.
     wobble = straight(120, lamp_on=False).steps
     x = wobble[-1].x
-    back = tuple(TrajectoryStep("backward", x - i - 1, 30.0, 0.0, False, TICKS)
+    back = tuple(GroundTruthStep("backward", x - i - 1, 30.0, 0.0, False, TICKS)
                  for i in range(20))
-    verdict = scared_of_light(Trajectory((10.0, 30.0, 0.0), steps=wobble + back))
+    verdict = scared_of_light(GroundTruth((10.0, 30.0, 0.0), steps=wobble + back))
     assert not verdict.success and "wrong way" in verdict.reason
 
 
 def test_both_lamp_states_are_judged_when_the_lamp_is_switched() -> None:
     off = straight(100, lamp_on=False).steps
     x = off[-1].x
-    on_back = tuple(TrajectoryStep("backward", x - i - 1, 30.0, 0.0, True, TICKS)
+    on_back = tuple(GroundTruthStep("backward", x - i - 1, 30.0, 0.0, True, TICKS)
                     for i in range(100))
-    on_fwd = tuple(TrajectoryStep("forward", x + i + 1, 30.0, 0.0, True, TICKS)
+    on_fwd = tuple(GroundTruthStep("forward", x + i + 1, 30.0, 0.0, True, TICKS)
                    for i in range(100))
-    assert scared_of_light(Trajectory((10.0, 30.0, 0.0), steps=off + on_back)).success
-    assert not scared_of_light(Trajectory((10.0, 30.0, 0.0), steps=off + on_fwd)).success
+    assert scared_of_light(GroundTruth((10.0, 30.0, 0.0), steps=off + on_back)).success
+    assert not scared_of_light(GroundTruth((10.0, 30.0, 0.0), steps=off + on_fwd)).success
 
 
 def test_a_lamp_state_too_short_to_judge_is_left_out_but_not_an_empty_run() -> None:
     long_off = straight(200, lamp_on=False).steps
-    blip = tuple(TrajectoryStep("forward", 300.0 + i, 30.0, 0.0, True, TICKS) for i in range(5))
-    assert scared_of_light(Trajectory((10.0, 30.0, 0.0), steps=long_off + blip)).success
-    assert not scared_of_light(Trajectory((10.0, 30.0, 0.0))).success
+    blip = tuple(GroundTruthStep("forward", 300.0 + i, 30.0, 0.0, True, TICKS) for i in range(5))
+    assert scared_of_light(GroundTruth((10.0, 30.0, 0.0), steps=long_off + blip)).success
+    assert not scared_of_light(GroundTruth((10.0, 30.0, 0.0))).success
 
 
 # -------------------------------------------------------------------------------- Tidy Up
 PLASTIC_AND_COPPER = (("p1", "plastic"), ("p2", "plastic"), ("c1", "copper"))
 
 
-def tidy(drops: list[tuple[str, str | None]], objects=PLASTIC_AND_COPPER) -> Trajectory:
-    steps = [TrajectoryStep("open_gripper", 5.0, 5.0, 0.0, False, 10, dropped=oid,
+def tidy(drops: list[tuple[str, str | None]], objects=PLASTIC_AND_COPPER) -> GroundTruth:
+    steps = [GroundTruthStep("open_gripper", 5.0, 5.0, 0.0, False, 10, dropped=oid,
                             dropped_into=into) for oid, into in drops]
-    return Trajectory((5.0, 5.0, 0.0), objects, (), ("basket", "cupboard"), tuple(steps),
-                      "satisfied")
+    return GroundTruth((5.0, 5.0, 0.0), objects, (), ("basket", "cupboard"), tuple(steps),
+                      "settled")
 
 
 def test_tidy_up_succeeds_with_every_plastic_object_in_the_basket() -> None:
@@ -146,7 +146,7 @@ def test_the_copper_extension_needs_copper_in_the_cupboard() -> None:
 
 
 def test_objects_already_in_a_container_at_the_start_count() -> None:
-    traj = Trajectory((5.0, 5.0, 0.0), (("p1", "plastic"),), (("p1", "basket"),), ("basket",))
+    traj = GroundTruth((5.0, 5.0, 0.0), (("p1", "plastic"),), (("p1", "basket"),), ("basket",))
     assert tidy_up(traj).success
     assert traj.final_contents() == {"p1": "basket"}
 
@@ -161,13 +161,13 @@ def test_placement_predicates_used_to_stop_a_run() -> None:
 
 # ------------------------------------------------------------------ hand-taught competences
 def test_goal_without_collision_needs_the_goal_and_no_bump() -> None:
-    clean = Trajectory((0.0, 0.0, 0.0), steps=(TrajectoryStep("turn_left", 0, 0, 0.1, False),),
+    clean = GroundTruth((0.0, 0.0, 0.0), steps=(GroundTruthStep("turn_left", 0, 0, 0.1, False),),
                        outcome="goal")
     assert goal_without_collision(clean).success
-    bumped = Trajectory((0.0, 0.0, 0.0), steps=(
-        TrajectoryStep("forward", 0, 0, 0, False, blocked=True, bumped=True),), outcome="goal")
+    bumped = GroundTruth((0.0, 0.0, 0.0), steps=(
+        GroundTruthStep("forward", 0, 0, 0, False, blocked=True, bumped=True),), outcome="goal")
     assert not goal_without_collision(bumped).success
-    capped = Trajectory((0.0, 0.0, 0.0), outcome="steps")
+    capped = GroundTruth((0.0, 0.0, 0.0), outcome="steps")
     verdict = goal_without_collision(capped)
     assert not verdict.success and "'steps'" in verdict.reason
 
@@ -177,7 +177,7 @@ def test_no_collision_for_n_steps_counts_only_the_first_n() -> None:
     assert no_collision(late_bump, 200).success
     assert not no_collision(late_bump, 300).success
     assert no_collision(late_bump, 200).measures["steps"] == 200.0
-    stalled = Trajectory((0.0, 0.0, 0.0), outcome="stalled")
+    stalled = GroundTruth((0.0, 0.0, 0.0), outcome="stalled")
     assert not no_collision(stalled, 100).success
 
 

@@ -1,6 +1,6 @@
 """Khepera lessons: the declarative format, and the paper's experiments as acceptance tests.
 
-Success criteria are defined in docs/khepera-teaching.md (and ``app/khepera_eval.py``).
+Success criteria are defined in docs/khepera-teaching.md (and ``core/khepera/criteria.py``).
 """
 
 from __future__ import annotations
@@ -10,11 +10,10 @@ from pathlib import Path
 import pytest
 
 from robota_teach.app import khepera
-from robota_teach.app.khepera_eval import evaluate_hierarchy, teaching_hierarchy
+from robota_teach.app.khepera_eval import teaching_hierarchy
 from robota_teach.app.lessons import LESSON_DIR, builtin_lessons
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.lesson_format import parse_lesson
-from robota_teach.sim.khepera import WorldSpec
 from robota_teach.sim.khepera.teachers import option_specs
 from robota_teach.storage.store import EventStore
 
@@ -25,21 +24,6 @@ HEADER = 'name = "mine"\nrobot = "khepera"\ndescription = "d"\nworld = "empty"\n
 
 def lesson_path(name: str) -> Path:
     return LESSON_DIR / f"khepera-{name}.toml"
-
-
-@pytest.fixture(scope="module")
-def taught(tmp_path_factory: pytest.TempPathFactory):
-    """One store in which every built-in Khepera lesson was run once (shared: teaching costs)."""
-    db = tmp_path_factory.mktemp("lessons") / "lessons.db"
-    with EventStore.open(str(db)) as store:
-        reports = {}
-
-        def teach(name: str) -> dict:
-            if name not in reports:
-                reports[name] = khepera.run_lesson(store, lesson_path(name), None, None)
-            return reports[name]
-
-        yield store, teach
 
 
 # ----------------------------------------------------------------------------- format
@@ -73,7 +57,7 @@ def test_every_built_in_khepera_lesson_is_listed_and_valid() -> None:
         ("", r"missing required field 'teach'"),
         ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
          "[evaluation]\ncriterion = \"tidy\"\n",
-         r"line 12: evaluation: field 'criterion': must be one of"),
+         r"line 12: evaluation: field 'criterion': unknown criterion 'tidy'; built-in criteria"),
         ("teach = [\n", r"mine.toml: not valid TOML"),
     ],
 )
@@ -118,7 +102,7 @@ def test_same_lesson_and_seed_give_identical_events_and_evaluation(tmp_path: Pat
     payloads, results = [], []
     for run in ("a", "b"):
         with EventStore.open(str(tmp_path / f"{run}.db")) as store:
-            khepera.run_lesson(store, lesson_path("scared-of-light-flat"), "s", None)
+            khepera.run_lesson(store, lesson_path("scared-of-light"), "s", None)
             payloads.append([(r.event_type, r.payload, r.tick) for r in store.read_raw("s")])
             results.append(khepera.evaluate(store, "s", None, 6, 11))
     assert payloads[0] == payloads[1] and len(payloads[0]) > 1000
@@ -126,47 +110,74 @@ def test_same_lesson_and_seed_give_identical_events_and_evaluation(tmp_path: Pat
 
 
 # -------------------------------------------------------------------------- acceptance
+# Each lesson at teaching seeds 0, 1 and 2, evaluated with 50 trials at evaluation seed 100
+# (benchmarks/khepera_seeds.py prints the whole table, teaching seeds 0-9 x 100-102).
+TEACH_SEEDS = (0, 1, 2)
+EVAL_SEED = 100
+TRIALS = 50
+
+
+@pytest.fixture(scope="module")
+def at_seed(tmp_path_factory: pytest.TempPathFactory):
+    """Teach a lesson at a seed once per module: (store, lesson report)."""
+    db = tmp_path_factory.mktemp("acceptance") / "acceptance.db"
+    with EventStore.open(str(db)) as store:
+        reports: dict[tuple[str, int], dict] = {}
+
+        def teach(name: str, seed: int) -> tuple[EventStore, dict]:
+            if (name, seed) not in reports:
+                reports[name, seed] = khepera.run_lesson(store, lesson_path(name),
+                                                         f"{name}-{seed}", seed)
+            return store, reports[name, seed]
+
+        yield teach
+
+
+def evaluated(store: EventStore, report: dict, criterion: str | None = None) -> dict:
+    return khepera.evaluate(store, report["session"], None, TRIALS, EVAL_SEED, jobs=2,
+                            criterion=criterion)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", TEACH_SEEDS)
 @pytest.mark.parametrize("lesson", ["scared-of-light", "scared-of-light-flat"])
-def test_scared_of_light_succeeds_in_90_percent_of_50_worlds(taught, lesson: str) -> None:
-    store, teach = taught
-    report = teach(lesson)
-    result = khepera.evaluate(store, report["session"], None, 50, 0)
-    assert result["trials"] == 50 and result["criterion"] == "scared-of-light"
-    assert result["success_rate"] >= 0.9, result
-    assert result["collisions"] >= 0 and "trials_with_collisions" in result
-    if lesson == "scared-of-light":
-        assert set(report["effort"]) == {"AvoidObstacles", "ScaredOfLight"}
-        assert report["top"] == "ScaredOfLight"
-    else:
-        assert set(report["effort"]) == {"ScaredOfLight"}
+def test_scared_of_light_succeeds_without_collision_in_90_percent(at_seed, lesson: str,
+                                                                   seed: int) -> None:
+    store, report = at_seed(lesson, seed)
+    result = evaluated(store, report)
+    assert result["criterion"] == "scared-of-light" and result["trials"] == TRIALS
+    assert result["success_rate"] >= 0.9, result["failures"]
+    expected = {"AvoidAhead", "AvoidBehind", "Advance", "Retreat", "ScaredOfLight"} \
+        if lesson == "scared-of-light" else {"ScaredOfLight"}
+    assert set(report["budget"]) == expected and report["top"] == "ScaredOfLight"
 
 
-def test_tidy_up_puts_every_plastic_object_in_the_basket_in_80_percent(taught) -> None:
-    store, teach = taught
-    report = teach("tidy-up")
-    assert {"GripperOpenArmDown", "Grab", "GripperOpenArmUp", "FindObject",
-            "MoveToBasketDropObject", "TidyUp"} == set(report["effort"])
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", TEACH_SEEDS)
+def test_tidy_up_puts_the_plastic_away_in_85_percent_within_the_paper_budget(
+        at_seed, seed: int) -> None:
+    store, report = at_seed("tidy-up", seed)
+    assert report["budget_summary"]["steps"] == 7
+    assert report["budget_summary"]["max_scaffolds_per_competence"] <= 3
+    assert report["budget_summary"]["max_episodes_per_scaffold"] <= 15
     h = teaching_hierarchy(store, report["session"])[1]
     assert h.competences["TidyUp"].negatives[-1][1] == "GripperOpenArmUp"  # dropped object
-    result = khepera.evaluate(store, report["session"], None, 30, 0)
-    assert result["criterion"] == "tidy-up" and result["success_rate"] >= 0.8, result
+    result = evaluated(store, report)
+    assert result["criterion"] == "tidy-up" and result["success_rate"] >= 0.85, \
+        result["failures"]
 
 
-def test_tidy_up_still_works_after_the_copper_extension(taught) -> None:
-    store, teach = taught
-    session = teach("tidy-up-copper")["session"]
-    info, h = teaching_hierarchy(store, session)
-    negatives = h.competences["TidyUp"].negatives
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", TEACH_SEEDS)
+def test_copper_extension_in_80_percent_and_tidy_up_still_in_85(at_seed, seed: int) -> None:
+    store, report = at_seed("tidy-up-copper", seed)
+    assert report["budget_summary"]["max_scaffolds_per_competence"] <= 3
+    assert report["budget_summary"]["max_episodes_per_scaffold"] <= 15
+    negatives = teaching_hierarchy(store, report["session"])[1].competences["TidyUp"].negatives
     assert ("MoveToCupDropObject", "MoveToBasketDropObject") in negatives
     assert ("MoveToBasketDropObject", "MoveToCupDropObject") in negatives
-    world = WorldSpec.from_dict(info.settings["world"])
-    alone = evaluate_hierarchy(h, "TidyUp", "tidy-up", world, 30, 0, 4000)
-    assert alone["success_rate"] >= 0.8, alone
-
-
-def test_copper_extension_puts_plastic_and_copper_away_in_80_percent(taught) -> None:
-    store, teach = taught
-    session = teach("tidy-up-copper")["session"]
-    both = khepera.evaluate(store, session, None, 30, 0)
-    assert both["criterion"] == "tidy-up-copper" and both["trials"] == 30
-    assert both["success_rate"] >= 0.8, both
+    both = evaluated(store, report)
+    assert both["criterion"] == "tidy-up-copper" and both["success_rate"] >= 0.8, \
+        both["failures"]
+    alone = evaluated(store, report, criterion="tidy-up")
+    assert alone["success_rate"] >= 0.85, alone["failures"]

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from robota_teach.app.database import projections_of
 from robota_teach.app.lessons import find_lesson, robot_module
 from robota_teach.core.errors import NotFoundError
+from robota_teach.core.khepera.budget import budget_summary, teaching_budget
+from robota_teach.core.retraction import effective_events
 from robota_teach.storage.store import EventStore
 
 Progress = Callable[[str, int, int], None]
@@ -112,12 +113,11 @@ def run_experiment(store: EventStore, experiment: Experiment,
 
 def teaching_effort(store: EventStore, session: str, robot: str) -> dict[str, Any]:
     """The effort a session's teaching took, read back from its memory or its events."""
-    if robot == "khepera":
-        state, _ = projections_of(store).state_at(session)
-        effort = state.hierarchy.effort_dict()
-        totals = {key: sum(e[key] for e in effort.values())
-                  for key in ("episodes", "moulding_steps", "scaffolds")}
-        return {"competences": len(effort), **totals}
+    if robot == "khepera":  # the paper's terms: scaffolds per task, episodes per scaffold
+        budget = budget_summary(teaching_budget(effective_events(store.read_stream(session))))
+        return {key: budget[key] for key in ("competences", "episodes",
+                                             "max_scaffolds_per_competence",
+                                             "max_episodes_per_scaffold", "moulds")}
     completed = [e.event for e in store.read_stream(session) if e.event_type == "LessonCompleted"]
     if not completed:
         return {}

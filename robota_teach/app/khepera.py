@@ -97,36 +97,37 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
     return teach_lesson(store, Path(lesson_path), session, seed, progress)
 
 
-RUN_STEPS = 400
-"""Step budget of a run when neither the caller nor the session's lesson gives one."""
-
-
 def run(store: EventStore, session: str, competence: str | None, world: str | None, seed: int,
-        steps: int | None, plot: Path | None) -> dict[str, Any]:
+        steps: int | None, plot: Path | None, *, criterion: str | None = None,
+        continuous: bool = False) -> dict[str, Any]:
     """Execute a learned competence in a fresh world; the run is recorded as its own stream.
 
     ``steps`` defaults to the lesson's evaluation budget (Tidy Up needs far more than 400).
     """
-    if steps is None:
-        evaluation = store.get_session(session).settings.get("evaluation") or {}
-        steps = int(evaluation.get("steps") or RUN_STEPS)
     from robota_teach.app.khepera_eval import run_session
 
-    return run_session(store, session, competence, world, seed, steps, plot)
+    return run_session(store, session, competence, world, seed, steps, plot,
+                       criterion=criterion, continuous=continuous)
 
 
 def evaluate(store: EventStore, session: str, competence: str | None, trials: int, seed: int,
-             keep: bool = False) -> dict[str, Any]:
+             keep: bool = False, *, criterion: str | None = None, steps: int | None = None,
+             continuous: bool = False, jobs: int = 1, world: str | None = None,
+             progress: Callable[[int, int], None] | None = None) -> dict[str, Any]:
     """Success rate of a competence over ``trials`` randomised worlds (see docs).
 
-    ``keep`` stores every trial as a run session with its trajectory (listed under ``kept``).
+    ``keep`` stores every trial as a run session with its trajectory (listed under ``kept``);
+    ``jobs`` runs trials in parallel with identical results.
     """
     from robota_teach.app.khepera_eval import evaluate_session
 
+    options: dict[str, Any] = {"criterion": criterion, "steps": steps, "world": world,
+                               "continuous": continuous, "jobs": jobs, "progress": progress}
     if not keep:
-        return evaluate_session(store, session, competence, trials, seed)
+        return evaluate_session(store, session, competence, trials, seed, **options)
     from robota_teach.app.khepera_runs import TrialKeeper
 
     keeper = TrialKeeper(store, session)
-    result = evaluate_session(store, session, competence, trials, seed, recorder=keeper)
+    result = evaluate_session(store, session, competence, trials, seed, recorder=keeper,
+                              **options)
     return {**result, "kept": keeper.commit()}

@@ -18,13 +18,15 @@ from robota_teach.app.khepera_world import TeachingSession
 from robota_teach.app.live_khepera import KheperaLive
 from robota_teach.app.live_session import create_session
 from robota_teach.core.errors import NotFoundError, ValidationError
-from robota_teach.core.events import StoredEvent
+from robota_teach.core.events import DomainEvent, StoredEvent
+from robota_teach.core.khepera.budget import budget_summary, teaching_budget
+from robota_teach.core.khepera.events import LessonTaught
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.lesson_format import Lesson, TeachStep, parse_lesson
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.khepera import WorldSpec, load_world
 from robota_teach.sim.khepera.teachers import TEACHERS, option_specs
-from robota_teach.storage.store import EventStore
+from robota_teach.storage.store import EventStore, SessionInfo
 
 Progress = Callable[[str, int, int], None]
 
@@ -67,10 +69,17 @@ def teach_lesson(store: EventStore, path: Path, session: str | None, seed: int |
         info = store.get_session(name)
         if info.robot != "khepera" or info.kind != "teaching":
             raise ValidationError(f"session {name!r} is not a khepera teaching session")
+        refuse_if_taught(store, info, lesson.name)
         run_seed = info.seed if seed is None else seed
         live = KheperaLive(store, info)
-        _, stored = live.teach_with(lambda t: teach_steps(t, lesson, run_seed, progress))
-        return lesson_report(name, lesson, run_seed, live.hierarchy, len(stored))
+
+        def teach(t: TeachingSession) -> None:
+            teach_steps(t, lesson, run_seed, progress)
+            t.record(LessonTaught(lesson.name, run_seed))
+
+        _, stored = live.teach_with(teach)
+        events = [e.event for e in store.read_stream(name)]
+        return lesson_report(name, lesson, run_seed, live.hierarchy, len(stored), events)
     run_seed = lesson.seed if seed is None else seed
     world, world_name = lesson_world(lesson, path)
     settings: dict[str, Any] = {"world": world, "world_name": world_name, "lesson": lesson.name}
@@ -78,19 +87,36 @@ def teach_lesson(store: EventStore, path: Path, session: str | None, seed: int |
         settings["evaluation"] = evaluation_settings(lesson)
     teaching = fresh_session(name, run_seed, settings)
     teach_steps(teaching, lesson, run_seed, progress)
+    teaching.record(LessonTaught(lesson.name, run_seed))
     started = SessionStarted(name, "khepera", run_seed, "teaching", None, teaching.settings)
     create_session(store, started, teaching.new_events, teaching.sim.to_state)
-    return lesson_report(name, lesson, run_seed, teaching.hierarchy, len(teaching.new_events))
+    return lesson_report(name, lesson, run_seed, teaching.hierarchy, len(teaching.new_events),
+                         [e.event for e in teaching.new_events])
 
 
-def lesson_report(name: str, lesson: Lesson, seed: int, hierarchy: Hierarchy, events: int
-                  ) -> dict[str, Any]:
+def refuse_if_taught(store: EventStore, info: SessionInfo, lesson: str) -> None:
+    """A lesson goes into a session once: teaching it again would only add a copy."""
+    taught = [e.event for e in store.read_stream(info.name) if e.event_type == "LessonTaught"]
+    seeds = [t.seed for t in taught if isinstance(t, LessonTaught) and t.lesson == lesson]
+    if seeds or info.settings.get("lesson") == lesson:
+        how = f" with seed {seeds[0]}" if seeds else ""
+        raise ValidationError(f"session {info.name!r} already has lesson {lesson!r} (taught"
+                              f"{how}); nothing was changed. Teach it into another session "
+                              f"with --session NAME")
+
+
+def lesson_report(name: str, lesson: Lesson, seed: int, hierarchy: Hierarchy, events: int,
+                  stream: list[DomainEvent]) -> dict[str, Any]:
+    """What a lesson run prints: the teaching effort and the budget in the paper's terms."""
     effort = hierarchy.effort_dict()
+    budget = teaching_budget(stream)
     return {
         "session": name,
         "lesson": lesson.name,
         "robot": "khepera",
         "seed": seed,
+        "budget": {label: b.to_dict() for label, b in budget.items()},
+        "budget_summary": {"steps": len(lesson.steps), **budget_summary(budget)},
         "effort": effort,
         "totals": totals(effort, events),
         "top": hierarchy.top,

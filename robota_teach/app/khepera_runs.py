@@ -13,7 +13,8 @@ from pathlib import Path
 from typing import Any
 
 from robota_teach.app.database import projections_of
-from robota_teach.app.khepera_eval import TrialRecord, criterion_of, run_name, run_trial
+from robota_teach.app.khepera_eval import rerun, run_name
+from robota_teach.app.khepera_trials import KeptTrial
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import NewEvent, StoredEvent
 from robota_teach.core.khepera.hierarchy import Hierarchy
@@ -35,10 +36,10 @@ class TrialKeeper:
         self.store = store
         self.session = session
         self.teaching_version = store.stream_version(session)
-        self.kept: list[tuple[TrialRecord, list[NewEvent]]] = []
+        self.kept: list[KeptTrial] = []
 
-    def __call__(self, record: TrialRecord) -> None:
-        self.kept.append((record, record.events()))
+    def __call__(self, kept: KeptTrial) -> None:
+        self.kept.append(kept)
 
     def commit(self) -> list[str]:
         """Store the kept trials as ``SESSION.runN`` sessions; returns their names."""
@@ -46,15 +47,16 @@ class TrialKeeper:
         names = [f"{self.session}.run{first + n}" for n in range(len(self.kept))]
         store = self.store
         with store.transaction() as conn:
-            for name, (record, events) in zip(names, self.kept, strict=True):
-                settings = record.settings(self.teaching_version)
-                started = SessionStarted(name, "khepera", record.seed, "run", self.session,
+            for name, kept in zip(names, self.kept, strict=True):
+                settings = {**kept.settings, "teaching_version": self.teaching_version}
+                started = SessionStarted(name, "khepera", kept.seed, "run", self.session,
                                          settings)
-                raws = store.encode([started, *events])
-                store.insert_session(conn, SessionInfo(name, "khepera", record.seed, "run",
+                raws = store.encode([started, *kept.events])
+                store.insert_session(conn, SessionInfo(name, "khepera", kept.seed, "run",
                                                        self.session, raws[0].recorded_at,
                                                        settings))
-                store.append_in(conn, name, raws, 0, [started, *(e.event for e in events)])
+                store.append_in(conn, name, raws, 0,
+                                [started, *(e.event for e in kept.events)])
         return names
 
 
@@ -74,11 +76,7 @@ def regenerate(store: EventStore, info: SessionInfo) -> list[NewEvent]:
     parent = _parent(store, info)
     spec = WorldSpec.from_dict(s["world"])
     h = hierarchy_at_version(store, parent.name, int(s["teaching_version"]))
-    criterion = str(s.get("criterion") or criterion_of(parent, spec))
-    ok, trace, world, extra = run_trial(h, spec, info.seed, str(s["competence"]),
-                                        int(s["steps"]), criterion)
-    record = TrialRecord(s.get("trial"), spec, info.seed, str(s["competence"]), int(s["steps"]),
-                         criterion, ok, trace, world, extra)
+    record = rerun(h, spec, info.seed, dict(s))
     started = SessionStarted(info.name, "khepera", info.seed, "run", info.parent, dict(s))
     return [NewEvent(started, 0), *record.events()]
 

@@ -57,7 +57,9 @@ def summary_table(results: list[ExperimentResult]) -> Table:
 
 
 EFFORT_WORDS = {"competences": "competences", "episodes": "episodes",
-                "moulding_steps": "mouldings", "scaffolds": "scaffolds",
+                "moulding_steps": "mouldings", "scaffolds": "scaffolds", "moulds": "moulds",
+                "max_scaffolds_per_competence": "scaffolds per competence at most",
+                "max_episodes_per_scaffold": "episodes per scaffold at most",
                 "demonstrations": "demonstrations", "key_presses": "key presses",
                 "max_trials_per_item": "trials per item at most", "seconds": "s of robot time"}
 

@@ -16,6 +16,7 @@ from robota_teach.app.lessons import builtin_lessons, find_lesson, robot_module
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, console, err_console, new_typer, print_json
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
 from robota_teach.storage.store import EventStore
 
 session_app = new_typer("Create teaching sessions (and list or show them, like `sessions`).")
@@ -104,6 +105,13 @@ def lesson_run(
     render_effort(report)
 
 
+CRITERION_HELP = (
+    "Khepera: how success is judged: scared-of-light, tidy-up, tidy-up-copper, "
+    "goal-without-collision, no-collision or no-collision:N (default: the lesson's criterion for "
+    "the competence it evaluates, else goal-without-collision for a task, no-collision for a "
+    "behaviour).")
+
+
 def run(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="A teaching session.")],
@@ -113,24 +121,35 @@ def run(
     world: Annotated[str | None, typer.Option("--world", help="Khepera: world to run in.")] = None,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the run's world.")] = 0,
     steps: Annotated[int | None, typer.Option(
-        "--steps", min=1, help="Khepera: step budget (default: the lesson's, else 400).")] = None,
+        "--steps", min=1, max=MAX_STEPS,
+        help=f"Khepera: step budget, at most {MAX_STEPS:,} (default: the lesson's, else 400; "
+             "3 times that with --continuous).")] = None,
+    criterion: Annotated[str | None, typer.Option("--criterion", help=CRITERION_HELP)] = None,
+    continuous: Annotated[bool, typer.Option(
+        "--continuous", help="Khepera: run the primitives continuously (no stop after each), as "
+                             "after training in the paper.")] = False,
     trigger: Annotated[
         str | None, typer.Option("--trigger", help="Robota: key:K, touch:SWITCH or show:MOVE.")
     ] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Draw the run to a PNG.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
-    """Execute what a session learned, recording the run as its own stream of events."""
+    """Execute what a session learned, recording the run as its own stream of events.
+
+    Example: robota-teach run scared-of-light --seed 4 --continuous --plot run.png
+    """
     store, robot, module = _session_robot(ctx, session)
     if robot == "khepera":
         if trigger is not None:
             raise ValidationError("--trigger applies to a robota session only")
-        result = module.run(store, session, competence, world, seed, steps, plot)
+        result = module.run(store, session, competence, world, seed, steps, plot,
+                            criterion=criterion, continuous=continuous)
     else:
         if trigger is None:
             raise ValidationError("a robota run needs --trigger key:K, touch:SWITCH or show:MOVE")
         if competence is not None or world is not None:
             raise ValidationError("COMPETENCE and --world apply to a khepera session only")
+        _khepera_only(criterion=criterion, continuous=continuous)
         result = module.run(store, session, trigger, plot)
     render_result(result, as_json)
 
@@ -141,8 +160,25 @@ def evaluate(
     competence: Annotated[
         str | None, typer.Argument(help="Khepera: competence (default: top behaviour).")
     ] = None,
-    trials: Annotated[int, typer.Option("--trials", min=1, help="Khepera: random worlds.")] = 50,
+    trials: Annotated[int, typer.Option(
+        "--trials", min=1, max=MAX_TRIALS,
+        help=f"Khepera: random worlds, at most {MAX_TRIALS:,}.")] = 50,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the random worlds.")] = 0,
+    criterion: Annotated[str | None, typer.Option("--criterion", help=CRITERION_HELP)] = None,
+    steps: Annotated[int | None, typer.Option(
+        "--steps", min=1, max=MAX_STEPS,
+        help=f"Khepera: step budget per trial, at most {MAX_STEPS:,} (default: the lesson's, "
+             "else the criterion's; 3 times that with --continuous).")] = None,
+    continuous: Annotated[bool, typer.Option(
+        "--continuous", help="Khepera: run the primitives continuously (no stop after each).")]
+    = False,
+    jobs: Annotated[int, typer.Option(
+        "--jobs", "-j", min=1, max=MAX_JOBS,
+        help="Khepera: trials run in parallel by joblib; the results are identical to --jobs 1.")]
+    = 1,
+    world: Annotated[str | None, typer.Option(
+        "--world", help="Khepera: world the trials are random variants of (default: the "
+                        "lesson's, else the session's).")] = None,
     keep: Annotated[bool, typer.Option(
         "--keep", help="Khepera: store every trial as a run session with its trajectory.")]
     = False,
@@ -150,18 +186,52 @@ def evaluate(
 ) -> None:
     """Measure what a session learned: success rate over trials.
 
-    Example: robota-teach evaluate scared-of-light --trials 20 --keep (then plot
-    scared-of-light.run1 -o trial0.png draws the first trial).
+    Example: robota-teach evaluate scared-of-light --trials 50 --seed 100 --jobs 2
+    (with --keep every trial is stored; plot scared-of-light.run1 -o trial0.png draws the
+    first).
     """
     store, robot, module = _session_robot(ctx, session)
     if robot == "khepera":
-        result = module.evaluate(store, session, competence, trials, seed, keep)
+        with trial_bar(f"evaluating {session}") as progress:
+            result = module.evaluate(store, session, competence, trials, seed, keep,
+                                     criterion=criterion, steps=steps, continuous=continuous,
+                                     jobs=jobs, world=world, progress=progress)
+        if not as_json:
+            render_mapping(readable_evaluation(result))
+            return
     else:
         if keep:
             raise ValidationError("--keep applies to a khepera session; record a robota run "
                                   "with `run --trigger`")
+        _khepera_only(criterion=criterion, steps=steps, continuous=continuous, world=world,
+                      jobs=None if jobs == 1 else jobs)
         result = module.evaluate(store, session)
     render_result(result, as_json)
+
+
+def readable_evaluation(result: dict[str, Any]) -> dict[str, Any]:
+    """An evaluation for people: the criteria list left to --help, failures summarised."""
+    out = {k: v for k, v in result.items() if k not in ("criteria", "failures")}
+    failures = result.get("failures", [])
+    if failures:
+        first = "; ".join(f"trial {f['trial']}: {f['reason']}" for f in failures[:3])
+        more = f" (and {len(failures) - 3} more)" if len(failures) > 3 else ""
+        out["failures"] = first + more
+    return out
+
+
+def _khepera_only(**options: Any) -> None:
+    given = [name for name, value in options.items() if value not in (None, False)]
+    if given:
+        flags = ", ".join(f"--{name}" for name in given)
+        raise ValidationError(f"{flags} applies to a khepera session only")
+
+
+@contextmanager
+def trial_bar(label: str) -> Iterator[Callable[[int, int], None]]:
+    """A progress bar of trials done, on stderr (shown only on a terminal)."""
+    with progress_bar(label) as update:
+        yield lambda done, total: update("trials", done, total)
 
 
 def plot(
@@ -214,17 +284,34 @@ def progress_bar(label: str) -> Iterator[ProgressFn]:
 
 def render_effort(report: dict[str, Any]) -> None:
     console.print(f"Lesson {report.get('lesson')!r} taught in session {report.get('session')!r}.")
+    budget = report.get("budget")
     effort = report.get("effort", {})
-    if effort and all(isinstance(v, dict) for v in effort.values()):
+    if budget:
+        console.print(budget_table(budget))
+    elif effort and all(isinstance(v, dict) for v in effort.values()):
         columns = sorted({k for v in effort.values() for k in v})
         table = Table("competence", *columns, title="teaching effort")
         for name, row in effort.items():
             table.add_row(name, *(str(row.get(c, "")) for c in columns))
         console.print(table)
-    rest = {k: v for k, v in report.items() if k not in ("effort", "lesson", "session")}
+    skip = ("effort", "lesson", "session", "budget") if budget else ("effort", "lesson", "session")
+    rest = {k: v for k, v in report.items() if k not in skip}
     if effort and not all(isinstance(v, dict) for v in effort.values()):
         rest["effort"] = effort
     render_mapping(rest)
+
+
+def budget_table(budget: dict[str, dict[str, Any]]) -> Table:
+    """Per competence: episodes, scaffolds, episodes per scaffold and moulds (the paper's terms:
+    its Tidy Up took 7 steps, at most 3 scaffolds per task, at most 15 episodes per scaffold)."""
+    table = Table("competence", "level", "episodes", "scaffolds", "episodes per scaffold",
+                  "moulds", title="teaching budget")
+    for name, row in budget.items():
+        per = row.get("episodes_per_scaffold", [])
+        table.add_row(name, str(row.get("level", "")), str(row.get("episodes", "")),
+                      str(row.get("scaffolds", "")), ", ".join(str(n) for n in per),
+                      str(row.get("moulds", "")))
+    return table
 
 
 def render_mapping(data: dict[str, Any]) -> None:

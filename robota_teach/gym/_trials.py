@@ -9,12 +9,14 @@ evaluation's own functions (``app.khepera_eval``); only the order of the draws i
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from robota_teach.app import khepera_eval as ev
+from robota_teach.app.khepera_trials import RecordingWorld, settling, with_plastic_only
+from robota_teach.core.khepera.criteria import CriterionChoice, judge, parse_criterion
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.sim.khepera import WorldSpec, load_world, random_world
 from robota_teach.storage.store import EventStore
@@ -24,12 +26,18 @@ DEFAULT_TEMPLATE = "obstacle-room"
 
 @dataclass(frozen=True)
 class Judging:
-    """What judges a trial: the criterion, the step budget, and how trial worlds are drawn."""
+    """What judges a trial: the criterion, the step budget, how trial worlds are drawn, and
+    the tasks' step caps (as ``evaluate`` gives them)."""
 
-    criterion: str
+    choice: CriterionChoice
     budget: int
     template: WorldSpec
     options: dict[str, Any] = field(default_factory=dict)
+    task_caps: dict[str, int] = field(default_factory=dict)
+
+    @property
+    def criterion(self) -> str:
+        return self.choice.name
 
     def trial(self, seed: int, index: int) -> tuple[WorldSpec, int]:
         """Trial ``index`` of an evaluation with ``seed``: its world and simulator seed."""
@@ -37,57 +45,55 @@ class Judging:
         spec = random_world(self.template, rng, **self.options)
         return spec, int(rng.integers(2**31))
 
-    def world(self, spec: WorldSpec, seed: int) -> ev.PathWorld:
-        return ev.PathWorld(spec, seed)
+    def world(self, spec: WorldSpec, seed: int) -> RecordingWorld:
+        return RecordingWorld(spec, seed)
 
-    def placed(self, world: ev.PathWorld) -> bool:
-        """Has the run reached what the criterion asks for, so ``evaluate`` stops it here?"""
-        return self.criterion != "scared-of-light" and ev.tidy_done(world, self.criterion)
+    def placed(self, world: RecordingWorld) -> bool:
+        """Is the run settled (the criterion's placement reached), so ``evaluate`` stops it?"""
+        settled = settling(self.choice, world.spec)
+        return settled is not None and settled(world)
 
-    def verdict(self, spec: WorldSpec, world: ev.PathWorld) -> tuple[bool, dict[str, float]]:
-        """The criterion's verdict on the run so far, and what it measured."""
-        if self.criterion == "scared-of-light":
-            return ev.light_success(spec, world.path)
-        return ev.tidy_done(world, self.criterion), {}
+    def verdict(self, world: RecordingWorld, outcome: str = "steps"
+                ) -> tuple[bool, dict[str, float]]:
+        """The criterion's verdict on the run so far, ended by ``outcome``, and what it
+        measured."""
+        verdict = judge(self.choice, world.ground_truth(outcome), self.budget)
+        return verdict.success, dict(verdict.measures)
 
 
 def judging_for(criterion: str | None, steps: int | None, template: str | WorldSpec | None,
-                options: dict[str, Any] | None = None) -> Judging:
-    """A judging without a session: a built-in world (or file) and a criterion."""
+                options: dict[str, Any] | None = None, continuous: bool = False) -> Judging:
+    """A judging without a session: a built-in world (or file) and a criterion (default: from
+    the world, tidy-up with canisters, tidy-up-copper with copper ones and two containers,
+    else scared-of-light)."""
     spec = template if isinstance(template, WorldSpec) else \
         load_world(template or DEFAULT_TEMPLATE)
-    name = criterion or _criterion_from_world(spec)
-    return _judging(name, steps, spec, options)
+    choice = parse_criterion(criterion or _criterion_from_world(spec))
+    name = choice.criterion.name
+    budget = steps or choice.steps or ev.DEFAULT_STEPS.get(name, ev.OTHER_STEPS)
+    if continuous and steps is None:
+        from robota_teach.app.khepera_trials import CONTINUOUS_STEP_FACTOR
+
+        budget *= CONTINUOUS_STEP_FACTOR
+    if name == "tidy-up":
+        spec = with_plastic_only(spec)
+    chosen = ev.RANDOM_OPTIONS.get(name, {}) if options is None else options
+    return Judging(choice, int(budget), spec, dict(chosen))
 
 
 def session_judging(store: EventStore, session: str, competence: str | None,
-                    criterion: str | None = None, steps: int | None = None
-                    ) -> tuple[Hierarchy, str, Judging]:
+                    criterion: str | None = None, steps: int | None = None,
+                    continuous: bool = False) -> tuple[Hierarchy, str, Judging]:
     """The hierarchy, competence and judging ``evaluate SESSION`` uses."""
     info, hierarchy = ev.teaching_hierarchy(store, session)
     label = ev.pick_competence(hierarchy, competence)
-    settings = info.settings.get("evaluation") or {}
-    template = load_world(settings["template"]) if settings.get("template") else \
-        WorldSpec.from_dict(info.settings["world"])
-    name = criterion or ev.criterion_of(info, template)
-    return hierarchy, label, _judging(name, steps or settings.get("steps"), template, None)
+    how = ev.judging(info, hierarchy, label, criterion, steps, continuous)
+    return hierarchy, label, Judging(how.choice, how.budget, how.template, how.options,
+                                     ev.session_task_caps(store, session))
 
 
 def _criterion_from_world(spec: WorldSpec) -> str:
-    from robota_teach.storage.store import SessionInfo
-
-    return ev.criterion_of(SessionInfo("", "khepera", 0, "teaching", None, ""), spec)
-
-
-def _judging(name: str, steps: int | None, template: WorldSpec,
-             options: dict[str, Any] | None) -> Judging:
-    from robota_teach.core.errors import ValidationError
-
-    if name not in ev.DEFAULT_STEPS:
-        raise ValidationError(f"unknown criterion {name!r}; built-in criteria: "
-                              f"{', '.join(ev.DEFAULT_STEPS)}")
-    if name == "tidy-up":  # Tidy Up on its own: only plastic canisters to tidy
-        template = replace(template, objects=tuple(o for o in template.objects
-                                                   if o.material == "plastic"))
-    chosen = ev.RANDOM_OPTIONS[name] if options is None else options
-    return Judging(name, int(steps or ev.DEFAULT_STEPS[name]), template, dict(chosen))
+    materials = {o.material for o in spec.objects}
+    if not materials:
+        return "scared-of-light"
+    return "tidy-up-copper" if "copper" in materials and len(spec.containers) > 1 else "tidy-up"

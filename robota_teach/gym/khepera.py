@@ -66,9 +66,9 @@ class KheperaEnv(gym.Env[np.ndarray, np.int64]):
 
             self._store = open_store(db or "robota-teach.db", create=False)
             self.hierarchy, self.competence, self.judging = session_judging(
-                self._store, session, competence, criterion, steps)
+                self._store, session, competence, criterion, steps, continuous)
         else:
-            self.judging = judging_for(criterion, steps, template)
+            self.judging = judging_for(criterion, steps, template, continuous=continuous)
         self.session = session
         self.continuous = continuous
         self.render_mode = render_mode
@@ -120,15 +120,15 @@ class KheperaEnv(gym.Env[np.ndarray, np.int64]):
                                 "collisions": self._world.sim.collisions(), **self._where()}
         reward = 0.0
         if terminated or truncated:
-            success, measures = self.verdict()
+            success, measures = self.verdict("settled" if terminated else "steps")
             info.update(success=success, measures=measures)
             reward = 1.0 if success else 0.0
         return self._observation(), reward, terminated, truncated, info
 
-    def verdict(self) -> tuple[bool, dict[str, float]]:
+    def verdict(self, outcome: str = "steps") -> tuple[bool, dict[str, float]]:
         """The criterion's verdict on the episode so far (as ``evaluate`` would judge a trial
-        that ended here)."""
-        return self.judging.verdict(self._spec, self._world)
+        that ended here by ``outcome``: goal, done, steps, stalled or settled)."""
+        return self.judging.verdict(self._world, outcome)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array" or self._world is None:

@@ -20,9 +20,10 @@ from typing import Any
 
 import numpy as np
 
+from robota_teach.app.khepera_trials import step_caps
 from robota_teach.core.khepera.competences import PRIMITIVES
 from robota_teach.core.khepera.hierarchy import Hierarchy
-from robota_teach.core.khepera.selection import TASK_STEP_CAP, Executor
+from robota_teach.core.khepera.selection import Executor
 
 
 class _Abandoned(BaseException):
@@ -55,12 +56,13 @@ class HierarchyPolicy:
     competence has ended; ``outcome`` then says how (goal, done, stalled, steps)."""
 
     def __init__(self, hierarchy: Hierarchy, competence: str, max_steps: int,
-                 continuous: bool = False, task_step_cap: int = TASK_STEP_CAP) -> None:
+                 continuous: bool = False, task_caps: dict[str, int] | None = None) -> None:
+        """``task_caps``: the tasks' step caps in discrete steps, as ``evaluate`` gives them."""
         self.hierarchy = hierarchy
         self.competence = competence
         self.max_steps = max_steps
         self.continuous = continuous
-        self.task_step_cap = task_step_cap
+        self.task_step_cap, self.task_caps = step_caps(continuous, task_caps)
         self.outcome: str | None = None
         self._stand_in: _StandIn | None = None
         self._thread: threading.Thread | None = None
@@ -73,7 +75,8 @@ class HierarchyPolicy:
         if inner.hierarchy is None or inner.competence is None:
             raise ValueError("this environment was made without a session; give db= and "
                              "session= to gymnasium.make to run its hierarchy")
-        return cls(inner.hierarchy, inner.competence, inner.budget, inner.continuous)
+        return cls(inner.hierarchy, inner.competence, inner.budget, inner.continuous,
+                   inner.judging.task_caps)
 
     def __call__(self, observation: Sequence[float] | np.ndarray,
                  info: dict[str, Any] | None = None) -> int | None:
@@ -110,7 +113,8 @@ class HierarchyPolicy:
         def execute() -> None:
             try:
                 trace = Executor(self.hierarchy, stand_in, self.max_steps, self.continuous,
-                                 self.task_step_cap).run(self.competence)
+                                 self.task_step_cap, task_caps=self.task_caps
+                                 ).run(self.competence)
             except _Abandoned:
                 return
             except Exception as exc:  # handed to the caller, raised there
@@ -172,11 +176,11 @@ def rollout(env: Any, policy: HierarchyPolicy, seed: int | None = None,
             rewards.append(float(reward))
             infos.append(info)
             if terminated:
-                outcome = "satisfied"
+                outcome = "settled"
             elif truncated:  # ended here, or would it have gone on? (as evaluate tells)
                 outcome = "steps" if policy(observation, info) is not None else policy.outcome
     finally:
         policy.reset()
-    success, _ = env.unwrapped.verdict()
+    success, _ = env.unwrapped.verdict(str(outcome))
     return Rollout(env.unwrapped.trial, actions, observations, rewards, infos, str(outcome),
                    bool(success))

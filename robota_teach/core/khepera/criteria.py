@@ -1,6 +1,6 @@
-"""Success criteria of the Khepera experiments, as pure functions over a recorded trajectory.
+"""Success criteria of the Khepera experiments, as pure functions over the ground truth of a run.
 
-Each criterion reads only a :class:`Trajectory` (the referee's ground truth) and returns a
+Each criterion reads only a :class:`GroundTruth` (the referee's view of one execution) and returns a
 :class:`Verdict`; none knows anything about teachers or memories. The built-in ones:
 
 - ``scared-of-light``: the paper's "forward when the light is off, backwards when it is on,
@@ -20,13 +20,14 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.ground_truth import GroundTruth
 from robota_teach.core.khepera.limits import MAX_STEPS
-from robota_teach.core.khepera.trajectory import Trajectory
 
-MIN_SPEED_CM_S = 1.6
-"""Scared of Light: net travel in the right direction, in cm per second spent in a lamp state.
-Driving straight covers 6.7 cm/s in discrete steps (1 cm in 0.15 s) and 8 cm/s continuously;
-a quarter of that leaves room for avoiding and turning, none for dithering."""
+MIN_SPEED_CM_S = 1.0
+"""Scared of Light: net travel in the right direction, in cm per second spent in a lamp state:
+30 cm in the 30 s of 200 discrete steps. Driving straight covers 6.7 cm/s in discrete steps
+(1 cm in 0.15 s) and 8 cm/s continuously; 1 cm/s leaves room for avoiding and turning, none
+for turning on the spot or dithering."""
 
 MAX_WRONG_SHARE = 0.1
 """Scared of Light: travel the wrong way (forward with the lamp on, backward with it off) may be
@@ -39,7 +40,7 @@ to judge."""
 
 @dataclass(frozen=True)
 class Verdict:
-    """Whether a trajectory meets a criterion, why (one line), and what was measured."""
+    """Whether a run meets a criterion, why (one line), and what was measured."""
 
     success: bool
     reason: str
@@ -54,17 +55,17 @@ class Criterion:
 
     name: str
     summary: str
-    judge: Callable[[Trajectory, int], Verdict]
+    judge: Callable[[GroundTruth, int], Verdict]
     placed: Callable[[Mapping[str, str], Mapping[str, str]], bool] | None = None
 
 
-def scared_of_light(traj: Trajectory, steps: int = 0) -> Verdict:
+def scared_of_light(truth: GroundTruth, steps: int = 0) -> Verdict:
     """Forward while the lamp is off, backward while it is on, and no collision at all."""
-    measures: dict[str, float] = {"collisions": float(traj.collisions)}
+    measures: dict[str, float] = {"collisions": float(truth.collisions)}
     judged = 0
     failures = []
     for lamp_on, word in ((False, "off"), (True, "on")):
-        forward, backward, seconds = traj.travel(lamp_on)
+        forward, backward, seconds = truth.travel(lamp_on)
         right, wrong = (backward, forward) if lamp_on else (forward, backward)
         measures[f"lamp_{word}_seconds"] = round(seconds, 3)
         measures[f"lamp_{word}_right_cm"] = round(right, 3)
@@ -80,8 +81,8 @@ def scared_of_light(traj: Trajectory, steps: int = 0) -> Verdict:
         elif wrong > MAX_WRONG_SHARE * right:
             failures.append(f"with the lamp {word} it moved {wrong:.1f} cm the wrong way "
                             f"against {right:.1f} cm {way}")
-    if traj.collisions:
-        failures.insert(0, f"{traj.collisions} collision(s)")
+    if truth.collisions:
+        failures.insert(0, f"{truth.collisions} collision(s)")
     if judged == 0:
         failures.append(f"no lamp state lasted {MIN_STATE_SECONDS:g} s")
     if failures:
@@ -101,12 +102,12 @@ def copper_placed(objects: Mapping[str, str], where: Mapping[str, str]) -> bool:
     return all(where.get(oid) == wanted[material] for oid, material in objects.items())
 
 
-def _tidy_verdict(traj: Trajectory, placed: Callable[[Mapping[str, str], Mapping[str, str]],
+def _tidy_verdict(truth: GroundTruth, placed: Callable[[Mapping[str, str], Mapping[str, str]],
                                                      bool], wanted: Mapping[str, str]) -> Verdict:
-    objects = traj.materials()
-    where = traj.final_contents()
-    outside = traj.drops_outside()
-    measures = {"collisions": float(traj.collisions), "drops_outside": float(len(outside))}
+    objects = truth.materials()
+    where = truth.final_contents()
+    outside = truth.drops_outside()
+    measures = {"collisions": float(truth.collisions), "drops_outside": float(len(outside))}
     for material, container in wanted.items():
         mine = [o for o, m in objects.items() if m == material]
         measures[f"{material}_in_{container}"] = float(
@@ -120,38 +121,40 @@ def _tidy_verdict(traj: Trajectory, placed: Callable[[Mapping[str, str], Mapping
         problems.append("not where they belong: " + ", ".join(
             f"{o} ({where.get(o, 'floor')})" for o in misplaced))
     if outside:
-        problems.append(f"let go outside a container: {', '.join(outside)}")
+        counts = {o: outside.count(o) for o in dict.fromkeys(outside)}
+        problems.append("let go outside a container: " + ", ".join(
+            o if n == 1 else f"{o} ({n} times)" for o, n in counts.items()))
     if problems or not placed(objects, where):
         return Verdict(False, "; ".join(problems) or "not tidy", measures)
     return Verdict(True, "every object where it belongs, none dropped outside", measures)
 
 
-def tidy_up(traj: Trajectory, steps: int = 0) -> Verdict:
-    return _tidy_verdict(traj, tidy_placed, {"plastic": "basket"})
+def tidy_up(truth: GroundTruth, steps: int = 0) -> Verdict:
+    return _tidy_verdict(truth, tidy_placed, {"plastic": "basket"})
 
 
-def tidy_up_copper(traj: Trajectory, steps: int = 0) -> Verdict:
-    return _tidy_verdict(traj, copper_placed, {"plastic": "basket", "copper": "cupboard"})
+def tidy_up_copper(truth: GroundTruth, steps: int = 0) -> Verdict:
+    return _tidy_verdict(truth, copper_placed, {"plastic": "basket", "copper": "cupboard"})
 
 
-def goal_without_collision(traj: Trajectory, steps: int = 0) -> Verdict:
-    measures = {"collisions": float(traj.collisions), "steps": float(len(traj.steps))}
-    if traj.collisions:
-        return Verdict(False, f"{traj.collisions} collision(s)", measures)
-    if traj.outcome != "goal":
-        return Verdict(False, f"ended by {traj.outcome!r}, not at the goal", measures)
+def goal_without_collision(truth: GroundTruth, steps: int = 0) -> Verdict:
+    measures = {"collisions": float(truth.collisions), "steps": float(len(truth.steps))}
+    if truth.collisions:
+        return Verdict(False, f"{truth.collisions} collision(s)", measures)
+    if truth.outcome != "goal":
+        return Verdict(False, f"ended by {truth.outcome!r}, not at the goal", measures)
     return Verdict(True, "reached the goal without a collision", measures)
 
 
-def no_collision(traj: Trajectory, steps: int) -> Verdict:
+def no_collision(truth: GroundTruth, steps: int) -> Verdict:
     """No bump during the first ``steps`` steps; a run that stalled fails (it stopped acting),
     one that ended at a goal or finished earlier succeeds if it never bumped."""
-    first = traj.steps[:steps] if steps > 0 else traj.steps
+    first = truth.steps[:steps] if steps > 0 else truth.steps
     bumps = sum(1 for s in first if s.bumped)
     measures = {"collisions": float(bumps), "steps": float(len(first))}
     if bumps:
         return Verdict(False, f"{bumps} collision(s) in the first {len(first)} steps", measures)
-    if traj.outcome == "stalled":
+    if truth.outcome == "stalled":
         return Verdict(False, "stalled: stopped executing primitives", measures)
     return Verdict(True, f"no collision in {len(first)} steps", measures)
 
@@ -203,9 +206,9 @@ def parse_criterion(text: str) -> CriterionChoice:
     return CriterionChoice(CRITERIA[name], int(arg))
 
 
-def judge(choice: CriterionChoice, traj: Trajectory, budget: int) -> Verdict:
-    """Judge ``traj`` by ``choice``; ``budget`` is N for a ``no-collision`` without one."""
-    return choice.criterion.judge(traj, choice.steps or budget)
+def judge(choice: CriterionChoice, truth: GroundTruth, budget: int) -> Verdict:
+    """Judge ``truth`` by ``choice``; ``budget`` is N for a ``no-collision`` without one."""
+    return choice.criterion.judge(truth, choice.steps or budget)
 
 
 def describe_criteria() -> list[dict[str, str]]:

@@ -99,6 +99,16 @@ class ScaffoldChanged(DomainEvent):
     details: dict[str, Any] = field(default_factory=dict)
 
 
+@event_type("LessonTaught", version=1)
+@dataclass(frozen=True)
+class LessonTaught(DomainEvent):
+    """A lesson file's whole curriculum was taught into this session (with ``seed``); a lesson
+    is taught into a session once."""
+
+    lesson: str
+    seed: int
+
+
 @event_type("CompetenceExecuted", version=2)
 @dataclass(frozen=True)
 class CompetenceExecuted(DomainEvent):

@@ -16,11 +16,11 @@ from typing import Any, NoReturn
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.competences import PRIMITIVES, check_label, check_level
+from robota_teach.core.khepera.criteria import parse_criterion
 
 OptionSpec = Mapping[str, tuple[Any, ...] | type]
 """Per teacher: option name -> allowed values (a tuple) or the type a value must have."""
 
-CRITERIA = ("scared-of-light", "tidy-up", "tidy-up-copper")
 TOP_KEYS = {"name", "robot", "description", "world", "seed", "evaluation", "teach"}
 TEACH_KEYS = {"competence", "level", "teacher", "episodes", "options", "actions", "continuous",
               "k"}
@@ -281,8 +281,10 @@ class _Parser:
             self.fail(None, "evaluation", "must be a table")
         self.unknown_keys(raw, EVAL_KEYS, where)
         criterion = self.get(raw, "criterion", str, where)
-        if criterion not in CRITERIA:
-            self.fail("evaluation", "criterion", f"must be one of {list(CRITERIA)}")
+        try:
+            parse_criterion(criterion)
+        except ValidationError as exc:
+            self.fail("evaluation", "criterion", str(exc))
         template = self.get(raw, "template", str, where, required=False, default="")
         steps = self.get(raw, "steps", int, where, required=False, default=600)
         trials = self.get(raw, "trials", int, where, required=False, default=30)

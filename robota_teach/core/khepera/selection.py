@@ -12,7 +12,7 @@ The simulator is duck-typed: it needs ``state_vector()`` and
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
@@ -82,8 +82,11 @@ class Executor:
         continuous: bool = False,
         task_step_cap: int = TASK_STEP_CAP,
         should_stop: Callable[[], bool] | None = None,
+        task_caps: Mapping[str, int] | None = None,
     ) -> None:
+        """``task_caps`` gives some tasks a cap of their own instead of ``task_step_cap``."""
         self.hierarchy = hierarchy
+        self.task_caps = dict(task_caps or {})
         self.should_stop = should_stop
         self.sim = sim
         self.max_steps = max_steps
@@ -97,7 +100,7 @@ class Executor:
 
         ``reason`` is "goal" when a task reached its goal, "done" when a primitive or sequence
         finished, "steps" when the budget ran out (always, for a behaviour), "stalled" when
-        selections stopped executing primitives.
+        selections stopped executing primitives, "settled" when ``should_stop`` said so.
         """
         if not self.hierarchy.is_action(action):
             raise ValidationError(
@@ -133,12 +136,13 @@ class Executor:
 
     def _task(self, label: str, chain: tuple[str, ...]) -> None:
         start = len(self.trace.steps)
+        cap = self.task_caps.get(label, self.task_step_cap)
         try:
             while True:
                 choice = self._choose(label)
                 if choice == GOAL_LABEL:
                     return
-                if len(self.trace.steps) - start >= self.task_step_cap:
+                if len(self.trace.steps) - start >= cap:
                     self.trace.capped_tasks += 1
                     return
                 if self._select(label, choice, chain) == GOAL_LABEL:
@@ -179,7 +183,7 @@ class Executor:
         self.trace.steps.append(TraceStep(state, chain, bool(info.get("collided", False))))
         self._idle_selections = 0
         if self.should_stop is not None and self.should_stop():
-            raise _Stop("satisfied")
+            raise _Stop("settled")
 
 
 def alternative(

@@ -114,12 +114,16 @@ def move_robot(ops: TeachingOps, x: float, y: float, heading: float) -> None:
     ops.scaffold("robot_moved", x=round(x, 3), y=round(y, 3), heading=round(heading, 4))
 
 
-def set_lamp(ops: TeachingOps, choice: str, rng: np.random.Generator) -> None:
-    """Switch the lamp per ``choice`` (on, off, random) if the world has one."""
+def set_lamp(ops: TeachingOps, choice: str, rng: np.random.Generator, episode: int = 0) -> None:
+    """Switch the lamp per ``choice`` (on, off, random, or alternate: on in even episodes) if
+    the world has one."""
     spec = ops.sim.spec
     if spec.lamp is None:
         return
-    on = bool(rng.integers(2)) if choice == "random" else choice == "on"
+    if choice == "random":
+        on = bool(rng.integers(2))
+    else:
+        on = episode % 2 == 0 if choice == "alternate" else choice == "on"
     if on != spec.lamp_on:
         ops.scaffold("lamp_switched", on=on)
 

@@ -14,11 +14,9 @@ from robota_teach.sim.khepera.teachers_base import (
     TeachingOps,
     act,
     gap_to_things,
-    learner_choice,
     move_robot,
     random_pose,
 )
-from robota_teach.sim.khepera.world import WorldSpec
 
 
 # ---------------------------------------------------------------------------- Tidy Up
@@ -27,16 +25,46 @@ def gripper_state(st: Any) -> tuple[bool, bool, bool]:
     return st[7] > 0.5, st[8] > 0.5, st[9] > 0.5
 
 
-def find_policy(st: Any) -> str:
-    """Wander with the gripper lowered: turn away from what is close ahead or at the side
-    (always left when it is dead ahead), turn towards a faint IR blob ahead that shows no bar
-    code (a canister, not a container), else drive forward."""
-    force, angle = st[0], st[1]
-    if (force > 600 and abs(angle) < 2.3) or (force > 200 and 1.0 <= abs(angle) < 2.3):
-        return "turn_right" if angle > 0.8 else "turn_left"
-    if 25 < force < 250 and 0.1 < abs(angle) < 1.0 and st[4] == 0:
-        return "turn_left" if angle > 0 else "turn_right"
+HOMING_REACH = 8.0  # cm from the rim: a canister the IR can see, which the teacher homes in on
+HOMING_FIELD = math.radians(80)  # ... if it lies within this of the heading
+ALIGNED_CM = 0.6  # lateral offset the teacher accepts before driving on (the fingers take 1 cm)
+SAME_SIDE = 0.5  # rad: homing only where the IR vector points near the canister (it dominates)
+
+
+def find_action(sim: KheperaSim) -> str:
+    """FindObject with the gripper lowered: home in on a canister the robot senses, else wander.
+
+    Homing uses what the teacher sees (the canister's true bearing, only while the IR senses
+    something): with two things in view the IR vector points between them, and a rule on it
+    alone turns back and forth between the two. Wandering uses the IR alone: turn left from
+    what is close ahead or at the side, else drive forward.
+    """
+    st = sim.state_vector()
+    force, angle = float(st[0]), float(st[1])
+    target = canister_in_reach(sim) if force > 25 else None
+    if target is not None and abs(target[1] - angle) < SAME_SIDE:
+        distance, bearing = target
+        lateral = (distance + B.ROBOT_RADIUS + B.OBJECT_RADIUS) * math.sin(bearing)
+        if abs(lateral) > ALIGNED_CM:
+            return "turn_left" if bearing > 0 else "turn_right"
+        return "forward"
+    if (force > 600 and abs(angle) < 2.3) or (force > 300 and 1.0 <= abs(angle) < 2.3):
+        return "turn_left"
     return "forward"
+
+
+def canister_in_reach(sim: KheperaSim) -> tuple[float, float] | None:
+    """Ground truth: (gap in cm, bearing) of the nearest floor canister the teacher would home
+    in on, or None."""
+    pose = sim.pose
+    best = None
+    for o in sim.floor_objects():
+        gap = math.hypot(o.x - pose.x, o.y - pose.y) - B.ROBOT_RADIUS - B.OBJECT_RADIUS
+        bearing = math.atan2(o.y - pose.y, o.x - pose.x) - pose.heading
+        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        if gap < HOMING_REACH and abs(bearing) < HOMING_FIELD and (best is None or gap < best[0]):
+            best = (gap, bearing)
+    return best
 
 
 def facing(sim: KheperaSim, container: str, half_angle: float = math.radians(15)) -> bool:
@@ -110,22 +138,37 @@ def floor_object(sim: KheperaSim, material: str) -> Any:
     return next((o for o in sim.floor_objects() if o.material == material), None)
 
 
-def place_in_front(ops: TeachingOps, obj: Any, rng: np.random.Generator) -> None:
-    """Scaffold: put a canister somewhere ahead of the robot, at reach of its IR."""
+def object_spot(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float]:
+    """A free place for a canister on the floor, clear of things and of the robot."""
+    pose = sim.pose
+    for _ in range(500):
+        x, y, _ = random_pose(sim, rng, 4.0)
+        if math.hypot(x - pose.x, y - pose.y) > B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
+            return round(x, 3), round(y, 3)
+    raise ValidationError("teacher: found no free place for a canister")
+
+
+def place_object(ops: TeachingOps, obj: Any, spot: tuple[float, float],
+                 rng: np.random.Generator) -> None:
+    """Scaffold: the canister on the floor at ``spot`` (moving the robot off it if need be)."""
     pose = ops.sim.pose
-    for _ in range(50):
-        ahead = float(rng.uniform(9.0, 18.0))
-        side = float(rng.uniform(-3.0, 3.0))
-        x = pose.x + ahead * math.cos(pose.heading) - side * math.sin(pose.heading)
-        y = pose.y + ahead * math.sin(pose.heading) + side * math.cos(pose.heading)
-        spec = ops.sim.spec
-        others = tuple(o for o in spec.objects if o.id != obj.id)
-        probe = WorldSpec(spec.width, spec.height, spec.robot, None, False, spec.obstacles,
-                          others, spec.containers)
-        if gap_to_things(probe, x, y) > B.OBJECT_RADIUS + 2.0 - B.ROBOT_RADIUS:
-            ops.scaffold("object_placed", id=obj.id, material=obj.material, x=round(x, 3),
-                         y=round(y, 3))
-            return
+    if math.hypot(spot[0] - pose.x, spot[1] - pose.y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS + 0.5:
+        move_robot(ops, *random_pose(ops.sim, rng, 2.0))
+    ops.scaffold("object_placed", id=obj.id, material=obj.material, x=spot[0], y=spot[1])
+
+
+def face_object(ops: TeachingOps, obj: Any, rng: np.random.Generator) -> bool:
+    """Placement: the robot 9-18 cm from the canister, roughly facing it (not a scaffold)."""
+    for _ in range(100):
+        angle = float(rng.uniform(-math.pi, math.pi))
+        dist = float(rng.uniform(9.0, 18.0))
+        x, y = obj.x + dist * math.cos(angle), obj.y + dist * math.sin(angle)
+        if 0 < x < ops.sim.spec.width and 0 < y < ops.sim.spec.height and \
+                gap_to_things(ops.sim.spec, x, y) > 0.5:
+            heading = math.atan2(obj.y - y, obj.x - x) + float(rng.uniform(-0.3, 0.3))
+            move_robot(ops, x, y, heading)
+            return True
+    return False
 
 
 def remove_material(ops: TeachingOps, material: str) -> None:
@@ -135,27 +178,41 @@ def remove_material(ops: TeachingOps, material: str) -> None:
             ops.scaffold("object_removed", id=obj.id)
 
 
+def scaffold_of(episode: int, episodes: int, scaffolds: int) -> int:
+    """Which of ``scaffolds`` consecutive set-ups an episode is taught in (equal shares)."""
+    per = -(-episodes // max(1, scaffolds))
+    return episode // per
+
+
 def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
                       opt: dict[str, Any], rng: np.random.Generator) -> None:
     """FindObject (a task): with the gripper lowered and open, wander and home in on a canister
-    until it sits between the fingers; that state is the goal."""
+    until it sits between the fingers; that state is the goal.
+
+    The episodes are taught in ``scaffolds`` set-ups, each with the canister at one new spot;
+    within one, only the robot is put somewhere else between episodes (facing the canister in
+    ``near_share`` of them)."""
     if opt["remove"]:
         remove_material(ops, str(opt["remove"]))
+    current = -1
     for episode in range(episodes):
         practice = episode >= int(opt["demonstrations"])
-        obj = floor_object(ops.sim, str(opt["material"]))
+        obj = next((o for o in ops.sim.spec.objects if o.material == opt["material"]), None)
         if obj is None:
-            raise ValidationError(f"find-object: no {opt['material']} object on the floor")
-        move_robot(ops, *random_pose(ops.sim, rng, 2.0))
-        if rng.random() < opt["near_share"]:
-            place_in_front(ops, obj, rng)
+            raise ValidationError(f"find-object: no {opt['material']} object in the world")
+        if scaffold_of(episode, episodes, int(opt["scaffolds"])) != current:
+            current = scaffold_of(episode, episodes, int(opt["scaffolds"]))
+            place_object(ops, obj, object_spot(ops.sim, rng), rng)
+            obj = floor_object(ops.sim, str(opt["material"]))
+        if not (rng.random() < opt["near_share"] and face_object(ops, obj, rng)):
+            move_robot(ops, *random_pose(ops.sim, rng, 2.0))
         ensure_ready(ops, str(opt["ready"]))
         ops.start(level, label)
         for _ in range(int(opt["moulds"])):
             if gripper_state(ops.sim.state_vector())[2]:
                 ops.goal()
                 break
-            act(ops, label, find_policy(ops.sim.state_vector()), practice)
+            act(ops, label, find_action(ops.sim), practice)
         ops.stop()
 
 
@@ -176,14 +233,26 @@ def carry(ops: TeachingOps, material: str, rng: np.random.Generator) -> None:
 def teach_deliver(ops: TeachingOps, label: str, level: str, episodes: int,
                   opt: dict[str, Any], rng: np.random.Generator) -> None:
     """MoveTo<Container>DropObject (a task): holding a canister, find the container by its bar
-    code, drive to it and open the gripper over it; empty-handed is the goal."""
+    code, drive to it and open the gripper over it; empty-handed is the goal.
+
+    With ``scaffolds`` = 2 the first half of the episodes is taught with the other containers
+    taken away (only the right bar code is ever in view), the second half with them back, the
+    robot then sometimes starting in front of the other one (``distractor_share``)."""
     container = str(opt["container"])
-    others = [c.name for c in ops.sim.spec.containers if c.name != container]
+    others = [c for c in ops.sim.spec.containers if c.name != container]
     for episode in range(episodes):
         practice = episode >= int(opt["demonstrations"])
+        alone = int(opt["scaffolds"]) > 1 and scaffold_of(episode, episodes, 2) == 0
+        present = {c.name for c in ops.sim.spec.containers}
+        for other in others:
+            if alone and other.name in present:
+                ops.scaffold("container_removed", name=other.name)
+            elif not alone and other.name not in present:
+                ops.scaffold("container_placed", name=other.name, x=other.x, y=other.y,
+                             barcode=list(other.barcode))
         carry(ops, str(opt["material"]), rng)
-        if others and rng.random() < opt["distractor_share"]:
-            face_container(ops, others[0], rng, 12.0, 30.0)  # the other one in view first
+        if others and not alone and rng.random() < opt["distractor_share"]:
+            face_container(ops, others[0].name, rng, 12.0, 30.0)  # the other one in view
         ops.start(level, label)
         for _ in range(int(opt["moulds"])):
             if not gripper_state(ops.sim.state_vector())[2]:
@@ -194,117 +263,9 @@ def teach_deliver(ops: TeachingOps, label: str, level: str, episodes: int,
         ops.stop()
 
 
-def tidy_choice(sim: KheperaSim, opt: dict[str, Any]) -> str:
-    """The Tidy Up behaviour: which competence fits the gripper's state and what it holds."""
-    arm_up, is_open, present = gripper_state(sim.state_vector())
-    held = sim.carried_object()
-    if held is not None and not is_open:
-        return str(opt[f"deliver_{held.material}"] or opt["deliver_plastic"])
-    if present and is_open and not arm_up:
-        return str(opt["grab"])
-    if is_open and not arm_up:
-        return str(opt["find"])
-    if is_open:
-        return str(opt["ready"])
-    return str(opt["recover"])
-
-
-def object_spot(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float]:
-    """A free place for a canister on the floor, clear of things and of the robot."""
-    pose = sim.pose
-    for _ in range(500):
-        x, y, _ = random_pose(sim, rng, 4.0)
-        if math.hypot(x - pose.x, y - pose.y) > B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
-            return round(x, 3), round(y, 3)
-    raise ValidationError("teacher: found no free place for a canister")
-
-
-def scatter(ops: TeachingOps, rng: np.random.Generator, materials: tuple[str, ...]) -> None:
-    """Scaffold: every object of ``materials`` back on the floor somewhere free."""
-    for obj in ops.sim.spec.objects:
-        if obj.material in materials:
-            ops.scaffold("object_removed", id=obj.id)
-            x, y = object_spot(ops.sim, rng)
-            ops.scaffold("object_placed", id=obj.id, material=obj.material, x=x, y=y)
-
-
-def clear_view(ops: TeachingOps, rng: np.random.Generator) -> None:
-    """Scaffold: carry the robot (gripper as it is) to open floor, facing away from the
-    containers, so its IR and camera read nothing: those features stay constant in the
-    behaviour's memory and get no weight (paper, section 4.3)."""
-    spec = ops.sim.spec
-    for _ in range(300):
-        try:
-            x, y, h = random_pose(ops.sim, rng, B.IR_RANGE + 0.5)
-        except ValidationError:
-            return
-        if all(abs(_wrap(math.atan2(c.y - y, c.x - x) - h)) > math.radians(60)
-               for c in spec.containers):
-            move_robot(ops, x, y, h)
-            return
-
-
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
-
-
-def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
-                  opt: dict[str, Any], rng: np.random.Generator) -> None:
-    """Tidy Up (a behaviour): choose among the gripper sequences and the tasks by the state of
-    the gripper and the resistivity of what it holds; each choice runs to its end. With
-    ``clear`` the teacher moves the robot to open floor before each choice except Grab."""
-    materials = ("plastic", "copper") if opt["deliver_copper"] else ("plastic",)
-    for episode in range(episodes):
-        practice = episode >= int(opt["demonstrations"])
-        scatter(ops, rng, materials)
-        move_robot(ops, *random_pose(ops.sim, rng, 2.0))
-        ops.start(level, label)
-        for _ in range(int(opt["moulds"])):
-            choice = tidy_choice(ops.sim, opt)
-            if opt["clear"] and choice != opt["grab"]:
-                clear_view(ops, rng)
-            act(ops, label, choice, practice)
-        ops.stop()
-
-
-def teach_dropped_object(ops: TeachingOps, label: str, level: str, episodes: int,
-                         opt: dict[str, Any], rng: np.random.Generator) -> None:
-    """The paper's negative example: the canister is taken out of the gripper while the robot
-    carries it; in that state the teacher rejects what the robot would do and moulds the
-    recovery sequence instead (GripperOpenArmUp)."""
-    for _ in range(episodes):
-        carry(ops, "plastic", rng)
-        held = ops.sim.carried_object()
-        assert held is not None
-        ops.scaffold("object_removed", id=held.id)
-        ops.start(level, label)
-        wrong = learner_choice(ops, label) or str(opt["deliver"])
-        if wrong == opt["recover"]:
-            wrong = str(opt["deliver"])
-        ops.negative(wrong, str(opt["recover"]))
-        ops.stop()
-        x, y = object_spot(ops.sim, rng)
-        ops.scaffold("object_placed", id=held.id, material=held.material, x=x, y=y)
-
-
-def teach_ignore_container(ops: TeachingOps, label: str, level: str, episodes: int,
-                           opt: dict[str, Any], rng: np.random.Generator) -> None:
-    """The extension's two negative examples: holding plastic in front of the cupboard, do not
-    go to the cupboard; holding copper in front of the basket, do not go to the basket."""
-    pairs = (("plastic", "cupboard", opt["deliver_copper"], opt["deliver_plastic"]),
-             ("copper", "basket", opt["deliver_plastic"], opt["deliver_copper"]))
-    for episode in range(episodes):
-        material, other, wrong, right = pairs[episode % 2]
-        carry(ops, material, rng)
-        face_container(ops, other, rng)
-        ops.start(level, label)
-        ops.negative(str(wrong), str(right))
-        ops.stop()
-
-
 def face_container(ops: TeachingOps, name: str, rng: np.random.Generator,
                    near: float = 20.0, far: float = 30.0) -> None:
-    """Scaffold: put the robot ``near``-``far`` cm from a container, facing it."""
+    """Placement: the robot ``near``-``far`` cm from a container, facing it."""
     c = next(c for c in ops.sim.spec.containers if c.name == name)
     for _ in range(200):
         angle = float(rng.uniform(-math.pi, math.pi))
@@ -315,5 +276,3 @@ def face_container(ops: TeachingOps, name: str, rng: np.random.Generator,
             move_robot(ops, x, y, math.atan2(c.y - y, c.x - x))
             return
     raise ValidationError(f"teacher: no free place facing the {name}")
-
-

@@ -1,10 +1,11 @@
 """The ground truth of one Khepera execution, step by step: what the success criteria judge.
 
-A run step produces one :class:`TrajectoryStep` per primitive: the robot's pose after it, the
+A run step produces one :class:`GroundTruthStep` per primitive: the robot's pose after it, the
 lamp during it, whether the motion was stopped by contact, and what the gripper picked up or let
 go. The learner never sees any of this; it is the referee's view. ``steps[i]`` belongs to the
-i-th primitive of the execution (the i-th step of its trace). Poses are in centimetres and
-radians, counter-clockwise from +x, in the world's frame.
+i-th primitive of the execution (the i-th step of its trace, and of the recorded
+``core.trajectory.Trajectory``, which keeps what the learner saw and chose). Poses are in
+centimetres and radians, counter-clockwise from +x, in the world's frame.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from dataclasses import dataclass
 
 
 @dataclass(frozen=True)
-class TrajectoryStep:
+class GroundTruthStep:
     """One executed primitive, as the world saw it.
 
     ``ticks`` is how long it took (a discrete move or turn lasts several ticks, a continuous
@@ -39,20 +40,20 @@ class TrajectoryStep:
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class GroundTruth:
     """A whole execution: where it started, what lay where, every step, and how it ended.
 
     ``objects`` pairs every object id with its material; ``contents`` says which objects were
     in which container at the start; ``containers`` names the containers of the world;
     ``outcome`` is how the execution ended (``goal``, ``done``, ``steps``, ``stalled`` or
-    ``satisfied``, see the executor); ``tick_s`` the length of a tick in seconds.
+    ``settled``, see the executor); ``tick_s`` the length of a tick in seconds.
     """
 
     start: tuple[float, float, float]
     objects: tuple[tuple[str, str], ...] = ()
     contents: tuple[tuple[str, str], ...] = ()
     containers: tuple[str, ...] = ()
-    steps: tuple[TrajectoryStep, ...] = ()
+    steps: tuple[GroundTruthStep, ...] = ()
     outcome: str = "done"
     tick_s: float = 0.05
 

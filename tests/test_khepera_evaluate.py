@@ -1,0 +1,152 @@
+"""Evaluating a Khepera session: criteria chosen per competence, parallel trials identical to
+serial ones, continuous execution, limits, and lessons taught once."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from robota_teach.app import khepera
+from robota_teach.app.khepera_trials import CONTINUOUS_STEP_FACTOR
+from robota_teach.core.errors import ValidationError
+from robota_teach.core.khepera.limits import MAX_TRIALS
+from robota_teach.sim.khepera.teachers_light import clearance
+from robota_teach.storage.store import EventStore
+from tests.cli_helpers import cli
+
+# Poses in obstacle-room (80 x 60, boxes at (10,10), (60,8), (15,40), (55,40), (36,48)) close to
+# a wall or a box and facing it, where an obstacle-avoidance task has something to do.
+NEAR = [(75.0, 30.0, 0.0), (5.0, 30.0, math.pi), (40.0, 5.0, -math.pi / 2),
+        (48.0, 56.0, math.pi / 2), (22.0, 14.0, math.pi), (56.0, 14.0, 0.0),
+        (30.0, 44.0, math.pi), (50.0, 44.0, 0.0), (70.0, 50.0, 0.3), (8.0, 50.0, 2.8)]
+OPEN = [(40.0, 30.0, 0.0), (40.0, 25.0, 1.5), (30.0, 30.0, -2.0)]
+
+
+def teach_avoid(store: EventStore, session: str, good: bool) -> None:
+    """By hand, as a user would: put the robot near something, then (good) turn it until its
+    way is clear or (bad) drive it on until it touches, and mark the goal; a few goals in
+    open floor."""
+    khepera.new_session(store, session, 4, "obstacle-room")
+    for x, y, heading in NEAR + OPEN:
+        khepera.scaffold(store, session, "robot-move", {"x": x, "y": y, "heading": heading})
+        khepera.learn_start(store, session, "task", "Avoid", k=1)
+        for _ in range(40 if (x, y, heading) in NEAR else 0):
+            sim = khepera.open_session(store, session).sim
+            way = clearance(sim.spec, sim.pose)
+            if (good and way > 8.0) or (not good and way <= 0.0):
+                break
+            khepera.mould(store, session, "turn_left" if good else "forward")
+        khepera.goal(store, session)
+        khepera.learn_stop(store, session)
+
+
+CRAMPED = """name = "cramped"
+[arena]
+width = 30.0
+height = 24.0
+[robot]
+x = 15.0
+y = 12.0
+[[obstacles]]
+x = 4.0
+y = 4.0
+width = 5.0
+height = 5.0
+"""
+
+
+@pytest.fixture(scope="module")
+def hand_taught(tmp_path_factory: pytest.TempPathFactory):
+    folder = tmp_path_factory.mktemp("hand")
+    (folder / "cramped.toml").write_text(CRAMPED, encoding="utf-8")
+    db = folder / "hand.db"
+    with EventStore.open(str(db)) as store:
+        teach_avoid(store, "good", good=True)
+        teach_avoid(store, "bad", good=False)
+    return db
+
+
+def test_a_hand_taught_task_is_judged_by_its_goal_and_collisions(hand_taught: Path) -> None:
+    cramped = str(hand_taught.parent / "cramped.toml")  # nearly every start faces something
+    with EventStore.open(str(hand_taught)) as store:
+        good = khepera.evaluate(store, "good", "Avoid", 20, 3, world=cramped)
+        bad = khepera.evaluate(store, "bad", "Avoid", 20, 3, world=cramped)
+    assert good["criterion"] == bad["criterion"] == "goal-without-collision"
+    assert good["success_rate"] >= 0.9 and good["collisions"] == 0, good["failures"]
+    assert bad["success_rate"] <= 0.5, bad
+    assert all("collision" in f["reason"] for f in bad["failures"])
+    names = [c["name"] for c in good["criteria"]]
+    assert names == ["scared-of-light", "tidy-up", "tidy-up-copper", "goal-without-collision",
+                     "no-collision"]
+
+
+def test_another_criterion_can_be_asked_for(hand_taught: Path) -> None:
+    with EventStore.open(str(hand_taught)) as store:
+        result = khepera.evaluate(store, "good", "Avoid", 5, 3, criterion="no-collision:50")
+        assert result["criterion"] == "no-collision:50" and result["steps"] == 50
+        with pytest.raises(ValidationError, match="unknown criterion 'tidy'"):
+            khepera.evaluate(store, "good", "Avoid", 5, 3, criterion="tidy")
+
+
+def test_parallel_trials_give_byte_identical_results(hand_taught: Path) -> None:
+    with EventStore.open(str(hand_taught)) as store:
+        one = khepera.evaluate(store, "good", "Avoid", 8, 11, jobs=1)
+        two = khepera.evaluate(store, "good", "Avoid", 8, 11, jobs=2)
+    assert json.dumps(one, sort_keys=True) == json.dumps(two, sort_keys=True)
+
+
+def test_progress_is_reported_trial_by_trial_in_order(hand_taught: Path) -> None:
+    seen: list[tuple[int, int]] = []
+    with EventStore.open(str(hand_taught)) as store:
+        khepera.evaluate(store, "good", "Avoid", 4, 1, progress=lambda d, t: seen.append((d, t)))
+    assert seen == [(1, 4), (2, 4), (3, 4), (4, 4)]
+
+
+def test_continuous_mode_gets_three_times_the_steps_and_says_so(hand_taught: Path) -> None:
+    with EventStore.open(str(hand_taught)) as store:
+        discrete = khepera.evaluate(store, "good", "Avoid", 3, 2)
+        continuous = khepera.evaluate(store, "good", "Avoid", 3, 2, continuous=True)
+        run = khepera.run(store, "good", "Avoid", None, 2, None, None, continuous=True)
+    assert discrete["mode"] == "discrete" and continuous["mode"] == "continuous"
+    assert continuous["steps"] == CONTINUOUS_STEP_FACTOR * discrete["steps"]
+    assert run["mode"] == "continuous" and run["criterion"] == "goal-without-collision"
+
+
+def test_limits_are_enforced_before_anything_runs(hand_taught: Path) -> None:
+    with EventStore.open(str(hand_taught)) as store, \
+            pytest.raises(ValidationError, match=f"between 1 and {MAX_TRIALS}"):
+        khepera.evaluate(store, "good", "Avoid", MAX_TRIALS + 1, 0)
+    result = cli(hand_taught, "evaluate", "good", "--trials", str(MAX_TRIALS + 1))
+    assert result.exit_code == 2 and "10000" in result.stderr
+    result = cli(hand_taught, "evaluate", "good", "Avoid", "--jobs", "0")
+    assert result.exit_code == 2
+
+
+def test_evaluate_help_lists_the_criteria_and_the_bounds(hand_taught: Path) -> None:
+    text = cli(hand_taught, "evaluate", "--help").stdout
+    for word in ("scared-of-light", "tidy-up-copper", "goal-without-collision",
+                 "no-collision:N", "10,000", "--jobs", "--continuous"):
+        assert word in text
+
+
+HEADER = 'name = "mine"\nrobot = "khepera"\ndescription = "d"\nworld = "light-room"\nseed = 1\n'
+BODY = '[[teach]]\ncompetence = "Back"\nlevel = "sequence"\nactions = ["backward"]\n'
+
+
+def test_a_lesson_goes_into_a_session_once(tmp_path: Path, store: EventStore) -> None:
+    path = tmp_path / "mine.toml"
+    path.write_text(HEADER + BODY, encoding="utf-8")
+    report = khepera.run_lesson(store, path, None, None)
+    assert report["budget"]["Back"]["episodes"] == 1
+    before = store.event_counts()
+    with pytest.raises(ValidationError, match="session 'mine' already has lesson 'mine'"):
+        khepera.run_lesson(store, path, None, None)
+    khepera.new_session(store, "other", 1, "light-room")
+    khepera.run_lesson(store, path, "other", None)
+    with pytest.raises(ValidationError, match="session 'other' already has lesson 'mine' "
+                                              r"\(taught with seed 1\)"):
+        khepera.run_lesson(store, path, "other", 5)
+    assert store.event_counts()["mine"] == before["mine"]
