@@ -7,15 +7,21 @@ For tables of 1k, 10k and 100k rows (``--quick``: 1k and 10k, fewer repeats) it 
   - in process (table built and index fitted beforehand; build time reported apart),
   - as a whole process (this script's ``--classify`` mode: read files, build, classify, write),
   - with timbl, timing its whole run and its own classification time ("Seconds taken"),
-prints medians over repeats and the ratios, and asserts that all three give identical
-predictions. Then it times single queries against a 10k-row table (median of 1,000).
-timbl runs once at 100k rows (it takes minutes there).
-Targets: >= 20x faster than timbl's own classification time at 100k rows; single query <= 1 ms.
+  - as the CLI a user runs: whole-process `robota-teach memory import` of the training file
+    plus whole-process `robota-teach memory classify` of the test file,
+prints medians over repeats and the ratios, and asserts that all of them give identical
+predictions. Then it times single queries against a 10k-row table (median of 1,000), and one
+whole-process `robota-teach memory query` on the 10k-row table against timbl on a one-line
+test file. timbl runs once at 100k rows (it takes minutes there).
+Targets: >= 20x faster than timbl's own classification time at 100k rows; single query <= 1 ms;
+CLI import + classify faster than timbl's whole run at every size; CLI query within 1.5x of
+timbl on one line.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import shutil
 import statistics
 import subprocess
@@ -82,6 +88,29 @@ def run_ours_process(workdir: Path) -> list[str]:
     return out.read_text().split()
 
 
+def robota_teach_command() -> list[str]:
+    """The CLI of the Python running this script (its venv need not be on PATH)."""
+    script = Path(sys.executable).parent / "robota-teach"
+    if script.is_file():
+        return [str(script)]
+    return [sys.executable, "-c", "from robota_teach.cli.main import app; app()"]
+
+
+def run_cli_import_classify(workdir: Path) -> tuple[float, float, list[str]]:
+    """Whole-process `memory import` then `memory classify`: (import s, classify s, labels)."""
+    db = workdir / "cli.db"
+    for stale in workdir.glob("cli.db*"):
+        stale.unlink()
+    cli = [*robota_teach_command(), "--db", str(db), "memory"]
+    start = time.perf_counter()
+    subprocess.run([*cli, "import", str(workdir / "train.c45"), "--session", "s",
+                    "--competence", "T"], check=True, capture_output=True)
+    imported = time.perf_counter()
+    out = subprocess.run([*cli, "classify", "s", "T", "--input", str(workdir / "test.c45"),
+                          "--k", str(K)], check=True, capture_output=True, text=True).stdout
+    return imported - start, time.perf_counter() - imported, out.split()
+
+
 def classify_files(train: str, test: str, out: str) -> None:
     """Whole-process mode: what a CLI-free caller would do with two C4.5 files."""
     names, X, labels = parse_c45(Path(train).read_text())
@@ -115,7 +144,10 @@ def bench_size(
             return predictions
 
         timbl_whole, timbl_predictions = median_time(timbl_once, timbl_repeats)
-    assert ours == first == ours_process == timbl_predictions, f"predictions differ at {n} rows"
+        cli_runs = [run_cli_import_classify(workdir) for _ in range(repeats)]
+    cli_labels = cli_runs[-1][2]
+    assert ours == first == ours_process == timbl_predictions == cli_labels, \
+        f"predictions differ at {n} rows"
     return {
         "rows": n,
         "build": build,
@@ -123,7 +155,33 @@ def bench_size(
         "process": process,
         "timbl_own": statistics.median(timbl_own),
         "timbl_whole": timbl_whole,
+        "cli_import": statistics.median(r[0] for r in cli_runs),
+        "cli_classify": statistics.median(r[1] for r in cli_runs),
+        "cli_total": statistics.median(r[0] + r[1] for r in cli_runs),
     }
+
+
+def bench_cli_query(rng: np.random.Generator, n: int = 10_000, repeats: int = 5
+                    ) -> tuple[float, float]:
+    """Whole-process `memory query` on an n-row table vs timbl on a one-line test file."""
+    X, labels = khepera_like(rng, n)
+    query, _ = khepera_like(rng, 1)
+    with tempfile.TemporaryDirectory() as tmp:
+        workdir = Path(tmp)
+        (workdir / "train.c45").write_text(format_c45(X, labels))
+        (workdir / "test.c45").write_text(format_c45(query, ["?"]))
+        db = workdir / "q.db"
+        cli = [*robota_teach_command(), "--db", str(db), "memory"]
+        subprocess.run([*cli, "import", str(workdir / "train.c45"), "--session", "s",
+                        "--competence", "T"], check=True, capture_output=True)
+        state = ",".join(f"f{i}={v!r}" for i, v in enumerate(query[0].tolist(), start=1))
+        command = [*cli, "query", "s", "T", "--state", state, "--k", str(K), "--json"]
+        ours, out = median_time(lambda: subprocess.run(command, check=True, capture_output=True,
+                                                       text=True).stdout, repeats)
+        timbl, timbl_labels = median_time(lambda: run_timbl(workdir)[1], repeats)
+    label = json.loads(str(out))["label"]
+    assert [label] == timbl_labels, f"query label {label!r}, timbl {timbl_labels}"
+    return ours, timbl
 
 
 def bench_single_query(rng: np.random.Generator, n: int = 10_000) -> float:
@@ -160,6 +218,7 @@ def main() -> None:
     header = (
         f"{'rows':>7} {'build s':>8} {'ours s':>8} {'ours proc s':>11} {'timbl own s':>11}"
         f" {'timbl run s':>11} {'own/ours':>9} {'run/proc':>9}"
+        f" {'cli import s':>12} {'cli classify s':>14} {'timbl/cli':>9}"
     )
     print(header)
     for n in sizes:
@@ -168,8 +227,15 @@ def main() -> None:
             f"{n:>7} {r['build']:>8.3f} {r['inproc']:>8.4f} {r['process']:>11.3f}"
             f" {r['timbl_own']:>11.3f} {r['timbl_whole']:>11.3f}"
             f" {r['timbl_own'] / r['inproc']:>8.1f}x {r['timbl_whole'] / r['process']:>8.1f}x"
+            f" {r['cli_import']:>12.3f} {r['cli_classify']:>14.3f}"
+            f" {r['timbl_whole'] / r['cli_total']:>8.2f}x"
         )
-    print("predictions identical to timbl at every size")
+    print("predictions identical to timbl at every size (in process, script and CLI)")
+    print("timbl/cli > 1 means `memory import` + `memory classify` beat timbl's whole run")
+    ours_query, timbl_query = bench_cli_query(rng)
+    print(f"whole-process `memory query` on 10000 rows: {ours_query:.3f} s median, timbl on a "
+          f"one-line test file {timbl_query:.3f} s: ratio {ours_query / timbl_query:.2f} "
+          "(target <= 1.5)")
     single = bench_single_query(rng)
     print(f"single query against 10000 rows: median {single * 1e3:.3f} ms (target <= 1 ms)")
 

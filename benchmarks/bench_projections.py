@@ -33,6 +33,14 @@ from robota_teach.storage.store import EventStore  # noqa: E402
 BATCH = 2_000
 
 
+def robota_teach_command() -> list[str]:
+    """The CLI of the Python running this script (its venv need not be on PATH)."""
+    script = Path(sys.executable).parent / "robota-teach"
+    if script.is_file():
+        return [str(script)]
+    return [sys.executable, "-c", "from robota_teach.cli.main import app; app()"]
+
+
 def moulds(rng: np.random.Generator, count: int) -> list[NewEvent]:
     states = np.round(rng.uniform(0, 1000, size=(count, 11)), 1)
     actions = rng.integers(0, len(PRIMITIVES), size=count)
@@ -88,7 +96,7 @@ def main() -> None:
             size = len(state.tables()["Roam"])
             print(f"memory at position {early} of the {large}-event session, in process: "
                   f"{statistics.median(times) * 1e3:.1f} ms median ({size} rows)")
-        command = ["robota-teach", "--db", db, "memory", "show", f"s{large}", "Roam",
+        command = [*robota_teach_command(), "--db", db, "memory", "show", f"s{large}", "Roam",
                    "--at", str(early), "--json"]
         times = []
         for _ in range(3):

@@ -24,6 +24,18 @@ def filled_db(db_path: Path) -> Path:
     return db_path
 
 
+@pytest.fixture
+def taught_db(db_path: Path) -> Path:
+    """A real Khepera session, 'teach-1': one task taught with two moulds and a goal."""
+    for args in (["session", "new", "teach-1", "--robot", "khepera", "--world", "empty",
+                  "--seed", "7"],
+                 ["learn", "teach-1", "start", "--level", "task", "--label", "Go"],
+                 ["mould", "teach-1", "forward", "--times", "2"], ["goal", "teach-1"],
+                 ["learn", "teach-1", "stop"]):
+        assert cli(db_path, *args).exit_code == 0, args
+    return db_path
+
+
 def test_init_creates_a_database(db_path: Path) -> None:
     result = cli(db_path, "init")
     assert result.exit_code == 0, result.output
@@ -52,9 +64,9 @@ def test_tables_are_printed_for_people(filled_db: Path) -> None:
     assert result.exit_code == 0 and "teach-1" in result.stdout and "khepera" in result.stdout
 
 
-def test_export_import_export_is_byte_identical(filled_db: Path, tmp_path: Path) -> None:
+def test_export_import_export_is_byte_identical(taught_db: Path, tmp_path: Path) -> None:
     first, second, fresh = tmp_path / "a.jsonl", tmp_path / "b.jsonl", tmp_path / "fresh.db"
-    assert cli(filled_db, "export", "teach-1", "-o", str(first)).exit_code == 0
+    assert cli(taught_db, "export", "teach-1", "-o", str(first)).exit_code == 0
     assert cli(fresh, "import", str(first)).exit_code == 0
     assert cli(fresh, "export", "teach-1", "-o", str(second)).exit_code == 0
     assert first.read_bytes() == second.read_bytes()
@@ -63,34 +75,34 @@ def test_export_import_export_is_byte_identical(filled_db: Path, tmp_path: Path)
 
 
 def test_import_refuses_a_conflicting_session_and_changes_nothing(
-    filled_db: Path, tmp_path: Path
+    taught_db: Path, tmp_path: Path
 ) -> None:
     exported = tmp_path / "a.jsonl"
-    cli(filled_db, "export", "teach-1", "-o", str(exported))
-    before = json.loads(cli(filled_db, "events", "list", "--json").stdout)
-    result = cli(filled_db, "import", str(exported))
+    cli(taught_db, "export", "teach-1", "-o", str(exported))
+    before = sha256(taught_db)
+    result = cli(taught_db, "import", str(exported))
     assert result.exit_code == 1
     assert result.stderr.strip() == "Error: session 'teach-1' already exists"
-    assert json.loads(cli(filled_db, "events", "list", "--json").stdout) == before
+    assert sha256(taught_db) == before
 
 
 @pytest.mark.parametrize(
     ("mangle", "message"),
     [
-        (lambda lines: lines[:-1], "header announces 3 events, found 2"),
-        (lambda lines: [lines[0], lines[2], lines[1], lines[3]], "stream version"),
+        (lambda lines: lines[:-1], "header announces 6 events, found 5"),
+        (lambda lines: [*lines[:2], lines[3], lines[2], *lines[4:]], "stream version"),
         (lambda lines: lines[:2] + ["{not json"] + lines[3:], "line 3: not valid JSON"),
         (lambda lines: [lines[0].replace('"robota-teach-export"', '"other"')] + lines[1:],
          "not a robota-teach export"),
-        (lambda lines: lines[:3] + [lines[3].replace("TestMeasured", "Bogus")],
-         "unknown event type 'Bogus'"),
+        (lambda lines: lines[:3] + [lines[3].replace("PrimitiveMoulded", "Bogus")] + lines[4:],
+         "line 4: field 'type': unknown event type \"Bogus\""),
     ],
 )
 def test_a_malformed_import_is_refused_whole(
-    filled_db: Path, tmp_path: Path, mangle, message: str
+    taught_db: Path, tmp_path: Path, mangle, message: str
 ) -> None:
     exported, broken, fresh = tmp_path / "a.jsonl", tmp_path / "b.jsonl", tmp_path / "f.db"
-    cli(filled_db, "export", "teach-1", "-o", str(exported))
+    cli(taught_db, "export", "teach-1", "-o", str(exported))
     lines = exported.read_text(encoding="utf-8").splitlines()
     broken.write_text("\n".join(mangle(lines)) + "\n", encoding="utf-8")
     cli(fresh, "init")

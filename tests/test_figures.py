@@ -143,6 +143,7 @@ def test_drama_show_titles_the_figure_by_session_and_tick(
         tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     from robota_teach.sim.robota import plots
     from tests.cli_helpers import cli
+    from tests.png_checks import assert_png_drawing
 
     titles = []
     real = plots.draw_network
@@ -155,7 +156,7 @@ def test_drama_show_titles_the_figure_by_session_and_tick(
         assert cli(db, *args).exit_code == 0
     result = cli(db, "drama", "show", "d1", "--plot", str(tmp_path / "n.png"), "--json")
     assert result.exit_code == 0, result.stderr
-    assert (tmp_path / "n.png").stat().st_size > 0
+    assert_png_drawing(tmp_path / "n.png")
     assert json.loads(result.stdout)["plot"] == str(tmp_path / "n.png")
     assert titles == ["DRAMA network of d1 at tick 11 (0.6 s)"]
 

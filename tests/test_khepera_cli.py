@@ -10,6 +10,7 @@ import pytest
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli
+from tests.png_checks import assert_png_drawing
 
 
 def ok(db: Path, *args: str) -> str:
@@ -64,7 +65,7 @@ def test_run_records_its_own_stream_and_plots(taught: Path, tmp_path: Path) -> N
     out = json.loads(ok(taught, "run", "k1", "--steps", "60", "--seed", "2", "--plot", str(plot),
                         "--json"))
     assert out["competence"] == "Wander" and out["steps"] == 60 and out["reason"] == "steps"
-    assert plot.stat().st_size > 1000
+    assert_png_drawing(plot)
     with EventStore.open(str(taught)) as store:
         info = store.get_session(out["run"])
         stream = store.read_stream(out["run"])
@@ -78,8 +79,10 @@ def test_run_records_its_own_stream_and_plots(taught: Path, tmp_path: Path) -> N
 
 def test_evaluate_reports_success_and_collisions(taught: Path) -> None:
     first = json.loads(ok(taught, "evaluate", "k1", "--trials", "4", "--seed", "3", "--json"))
-    assert first["trials"] == 4 and 0 <= first["successes"] <= 4
-    assert first["success_rate"] == first["successes"] / 4 and "collisions" in first
+    # Four moulds of Avoid do not make a Scared of Light behaviour: every trial fails, and the
+    # same two of the four worlds are hit (exact figures for seed 3, so a change shows).
+    assert (first["trials"], first["successes"], first["success_rate"]) == (4, 0, 0.0)
+    assert (first["collisions"], first["trials_with_collisions"]) == (2, 2)
     again = json.loads(ok(taught, "evaluate", "k1", "Wander", "--trials", "4", "--seed", "3",
                           "--json"))
     assert again == first

@@ -53,21 +53,47 @@ def test_show_at_a_position_sees_the_table_as_it_was(live_store, db_path) -> Non
     assert (then["size"], now["size"]) == (5, 8)  # 4 moulds + 1 goal, then 2 moulds + 1 goal
     assert now["rows"][:5] == then["rows"]
     assert set(now["weights"]) == set(now["rows"][0]["features"])
-    assert now["k"] >= 1
+    assert (now["k"], now["k_rule"]) == (1, True)  # the k rule gives 1 below 30 rows
 
 
 def test_query_explains_the_choice(live_store, db_path) -> None:
     small_session(live_store)
-    result = cli(db_path, "memory", "query", "s", "Wander", "--state",
-                 "repulsive_force=0,light_distance=150", "--k", "1", "--json")
+    shown = json.loads(cli(db_path, "memory", "show", "s", "Wander", "--json").stdout)
+    first = shown["rows"][0]
+    same = [n for n, r in enumerate(shown["rows"]) if r["features"] == first["features"]]
+    votes = {}
+    for n in same:
+        votes[shown["rows"][n]["label"]] = votes.get(shown["rows"][n]["label"], 0) + 1
+    state = ",".join(f"{name}={value!r}" for name, value in first["features"].items())
+    result = cli(db_path, "memory", "query", "s", "Wander", "--state", state, "--k", "1",
+                 "--json")
     data = json.loads(result.stdout)
-    assert data["label"] in {"forward", "turn_left", "@goal"}
+    assert data["votes"] == votes and data["tie_break"] is None
+    assert data["label"] == max(votes, key=votes.__getitem__)
     assert data["k"] == 1 and data["levels"][0]["level"] == 1
+    assert data["levels"][0]["distance"] == 0.0 and data["filled"] == {}
     row = data["levels"][0]["rows"][0]
-    assert len(row["contributions"]) == 11
-    assert sum(row["contributions"]) == pytest.approx(row["distance"])
+    assert [r["index"] for r in data["levels"][0]["rows"]] == same
+    assert row["contributions"] == [0.0] * 11
     bad = cli(db_path, "memory", "query", "s", "Wander", "--state", "speed=3")
     assert bad.exit_code == 1 and "unknown feature 'speed'" in bad.stderr
+
+
+def test_query_refuses_features_left_out_unless_filled(live_store, db_path) -> None:
+    small_session(live_store)
+    partial = cli(db_path, "memory", "query", "s", "Wander", "--state", "light_distance=150")
+    assert partial.exit_code == 1
+    assert partial.stderr.startswith("Error: --state leaves out repulsive_force, ")
+    assert "--fill typical" in partial.stderr
+    shown = json.loads(cli(db_path, "memory", "show", "s", "Wander", "--json").stdout)
+    column = sorted(r["features"]["repulsive_force"] for r in shown["rows"])
+    filled = json.loads(cli(db_path, "memory", "query", "s", "Wander", "--state",
+                            "light_distance=150", "--fill", "typical", "--json").stdout)
+    middle = len(column) // 2
+    median = column[middle] if len(column) % 2 else (column[middle - 1] + column[middle]) / 2
+    assert filled["filled"]["repulsive_force"] == median
+    assert filled["state"]["light_distance"] == 150.0 and "light_distance" not in filled["filled"]
+    assert sorted(filled["filled"]) == sorted(set(shown["weights"]) - {"light_distance"})
 
 
 def test_adding_one_episode_diffs_to_exactly_its_rows(live_store, db_path) -> None:
@@ -95,9 +121,8 @@ def test_identical_sessions_diff_to_nothing(live_store, db_path) -> None:
 def test_retracting_a_wrong_episode_restores_the_prediction(live_store, db_path) -> None:
     khepera.new_session(live_store, "r", 3, "empty")
     teach_episode(live_store, "r", "Go", ["forward"] * 4, level="behaviour", goal=False)
-    state = ",".join(f"{k}={v}" for k, v in zip(
-        ["repulsive_force", "repulsive_angle", "light_distance", "light_angle"],
-        live_store.read_stream("r")[-2].event.state[:4], strict=True))
+    state = ",".join(f"{k}={v!r}" for k, v in zip(
+        STATE_FEATURES, live_store.read_stream("r")[-2].event.state, strict=True))
 
     def chosen() -> str:
         return json.loads(cli(db_path, "memory", "query", "r", "Go", "--state", state, "--k", "1",

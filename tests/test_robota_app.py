@@ -13,6 +13,7 @@ from robota_teach.core.robota import fold
 from robota_teach.core.robota.events import ActuatorChanged, ConnectionsErased, KnowledgeLoaded
 from robota_teach.sim.robota.world import RobotaWorld
 from tests.cli_helpers import cli
+from tests.png_checks import assert_png_drawing
 
 LESSONS = Path(__file__).resolve().parent.parent / "robota_teach" / "lessons"
 
@@ -140,7 +141,7 @@ def test_run_records_its_own_session_and_plots(store, tmp_path):
     result = app.run(store, "robota-sentences", "touch:mouth", tmp_path / "run.png")
     assert [w["word"] for w in result["words"]] == ["you", "touch", "my", "mouth"]
     assert [s["text"] for s in result["slots_played"]] == ["you", "touch", "my", "mouth"]
-    assert (tmp_path / "run.png").stat().st_size > 0
+    assert_png_drawing(tmp_path / "run.png")
     info = store.get_session(result["run"])
     assert (info.kind, info.parent) == ("run", "robota-sentences")
     with pytest.raises(ValidationError, match="recorded run"):

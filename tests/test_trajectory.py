@@ -18,6 +18,7 @@ from robota_teach.core.trajectory import (
 )
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli
+from tests.png_checks import assert_png_drawing
 
 
 def ok(db: Path, *args: str) -> str:
@@ -160,7 +161,7 @@ def test_evaluate_keep_stores_every_trial_as_a_run_and_costs_nothing_without_it(
     assert sum(f.summary["blocked_steps"] for f in finished) == plain["blocked_steps"]
     assert json.loads(ok(taught, "replay", "k1.run2", "--verify", "--json"))["ok"] is True
     ok(taught, "plot", "k1.run3", "-o", str(tmp_path / "trial.png"))
-    assert (tmp_path / "trial.png").stat().st_size > 1000
+    assert_png_drawing(tmp_path / "trial.png")
 
 
 def test_the_same_seed_records_the_same_bytes(tmp_path: Path) -> None:

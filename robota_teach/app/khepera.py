@@ -21,6 +21,8 @@ if TYPE_CHECKING:
     from robota_teach.storage.store import EventStore, SessionInfo
 
 DEFAULT_WORLD = "obstacle-room"
+MAX_MOULD_TIMES = 1000
+"""Most repetitions of one `mould` (each is a step the session must replay ever after)."""
 Progress = Callable[[str, int, int], None]
 
 def world_settings(world: str | None) -> dict[str, Any]:
@@ -49,8 +51,8 @@ def open_session(store: EventStore, session: str) -> TeachingSession:
 def mould(store: EventStore, session: str, action: str, times: int = 1,
           continuous: bool = False) -> dict[str, Any]:
     """Mould ``action`` ``times`` times (intermediate mode when not learning)."""
-    if times < 1:
-        raise ValidationError("--times must be 1 or more")
+    if not 1 <= times <= MAX_MOULD_TIMES:
+        raise ValidationError(f"--times must be from 1 to {MAX_MOULD_TIMES}, got {times}")
     return open_live(store, session).mould(action, times, continuous).to_dict()
 
 

@@ -26,6 +26,7 @@ from robota_teach.app.khepera_trials import (
     summarise,
     with_plastic_only,
 )
+from robota_teach.app.khepera_world import world_of
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.budget import task_caps, teaching_budget
 from robota_teach.core.khepera.criteria import (
@@ -111,7 +112,7 @@ def judging(info: SessionInfo, h: Hierarchy, label: str, criterion: str | None,
     elif ev.get("template"):
         template = load_world(str(ev["template"]))
     else:
-        template = WorldSpec.from_dict(info.settings["world"])
+        template = world_of(info.name, info.settings)
     if name == "tidy-up":
         template = with_plastic_only(template)
     return Judging(choice, steps, template, dict(RANDOM_OPTIONS.get(name, {})))
@@ -152,15 +153,15 @@ def run_session(store: EventStore, session: str, competence: str | None, world: 
     label = pick_competence(h, competence)
     how = judging(info, h, label, criterion, steps, continuous, world)
     check_limits(1, how.budget, 1)
-    spec = load_world(world) if world else WorldSpec.from_dict(info.settings["world"])
+    spec = load_world(world) if world else world_of(session, info.settings)
     if how.choice.criterion.name == "tidy-up":
         spec = with_plastic_only(spec)
     record = execute(h, label, spec, seed, how.budget, how.choice, continuous,
                      task_caps=session_task_caps(store, session))
-    name = run_name(store, session)
-    store.create_session(name, "khepera", seed, kind="run", parent=session,
-                         settings=record.settings(store.stream_version(session)),
-                         first_events=record.events())
+    name = store.create_session(run_name(store, session), "khepera", seed, kind="run",
+                                parent=session,
+                                settings=record.settings(store.stream_version(session)),
+                                first_events=record.events()).name  # a free name, if raced
     if plot is not None:
         from robota_teach.app.runs import plot_run as draw_recorded
 

@@ -21,16 +21,22 @@ from robota_teach.core.khepera.events import (
     PrimitiveMoulded,
     ScaffoldChanged,
 )
+from robota_teach.core.knn.events import MemoryTableImported
 from robota_teach.core.retraction import BOOKKEEPING
 
 Progress = Callable[[str, int, int], None]
 Observer = Callable[[StoredEvent, Callable[[], dict[str, Any]]], None]
+PASSIVE = (MemoryTableImported, *BOOKKEEPING)
+"""Events that are not teaching commands: a session of only these has nothing to re-execute."""
 
 
 def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None,
                observe: Observer | None = None) -> list[NewEvent]:
     """The events re-issuing the stored commands produces; ``observe(item, world_state)`` is
     called after each stored event (to compare world checkpoints)."""
+    if "world" not in stored[0].event.settings and all(  # type: ignore[attr-defined]
+            isinstance(item.event, PASSIVE) for item in stored[1:]):
+        return [NewEvent(item.event, item.tick) for item in stored]  # imported tables only
     session = TeachingSession(stored[:1])
     regenerated = [NewEvent(stored[0].event, stored[0].tick)]
     if observe is not None:

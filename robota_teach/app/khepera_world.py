@@ -166,6 +166,18 @@ def hierarchy_of(stored: Sequence[StoredEvent]) -> Hierarchy:
     return hierarchy
 
 
+def world_of(name: str, settings: dict[str, Any]) -> WorldSpec:
+    """The world a session teaches in; a session of imported tables only has none."""
+    world = settings.get("world")
+    if not isinstance(world, dict):
+        raise ValidationError(
+            f"session {name!r} has no world to teach or run in (a session made by `memory "
+            "import` holds imported tables only); teach in a session made by `session new` or "
+            "`lesson run`"
+        )
+    return WorldSpec.from_dict(world)
+
+
 StepWatcher = Callable[[TraceStep], bool]
 """Called after every primitive of an execution; returning False stops the execution there."""
 
@@ -176,7 +188,7 @@ class TeachingSession:
     def __init__(self, stored: Sequence[StoredEvent]) -> None:
         """Replay ``stored`` (the whole stream) from the start."""
         started = started_event(stored)
-        self._setup(started, World(WorldSpec.from_dict(dict(started.settings)["world"]),
+        self._setup(started, World(world_of(started.name, dict(started.settings)),
                                    started.seed), hierarchy_of(stored), len(stored))
         replay_world(self.world, self.name, stored[1:])
 

@@ -19,6 +19,7 @@ from robota_teach.app.khepera_world import (
     World,
     replay_world,
     started_event,
+    world_of,
 )
 from robota_teach.app.live_report import (
     KheperaAct,
@@ -37,7 +38,7 @@ from robota_teach.core.khepera.competences import STATE_FEATURES
 from robota_teach.core.khepera.events import LEVELS
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import TraceStep
-from robota_teach.sim.khepera import KheperaSim, WorldSpec
+from robota_teach.sim.khepera import KheperaSim
 
 T = TypeVar("T")
 SCAFFOLD_ALIASES = {
@@ -224,7 +225,7 @@ class KheperaLive(LiveSession):
 
     def _load(self) -> None:
         started = started_event(self.store.read_stream(self.name, until_version=1))
-        spec = WorldSpec.from_dict(dict(started.settings)["world"])
+        spec = world_of(started.name, dict(started.settings))
 
         def restore(checkpoint: WorldCheckpoint, tail: list[StoredEvent]) -> World:
             world = World.restored(spec, checkpoint.world)

@@ -9,6 +9,7 @@ import numpy as np
 
 from robota_teach.app.database import projections_of
 from robota_teach.core.errors import NotFoundError, ValidationError
+from robota_teach.core.khepera.competences import check_label
 from robota_teach.core.knn import MemoryTable, c45
 from robota_teach.core.knn.events import MemoryTableImported
 from robota_teach.storage.store import EventStore
@@ -53,8 +54,13 @@ def show(store: EventStore, session: str, competence: str, at: int | None = None
                      for f, label in table.rows()]}
 
 
-def parse_state(text: str, feature_names: tuple[str, ...]) -> tuple[list[float], list[str]]:
-    """``name=value,...`` into a feature vector; unnamed features are 0 and reported."""
+FILLS = ("typical",)
+"""How ``memory query --fill`` completes a state: ``typical`` takes each missing feature's
+median over the table's rows."""
+
+
+def parse_state(text: str, feature_names: tuple[str, ...]) -> tuple[dict[str, float], list[str]]:
+    """``name=value,...`` into the values given, and the features it leaves out."""
     values: dict[str, float] = {}
     for part in (p.strip() for p in text.split(",")):
         if not part:
@@ -71,22 +77,40 @@ def parse_state(text: str, feature_names: tuple[str, ...]) -> tuple[list[float],
             values[name] = float(value)
         except ValueError:
             raise ValidationError(f"--state: {name} = {value.strip()!r} is not a number") from None
-        if not np.isfinite(values[name]):
-            raise ValidationError(f"--state: {name} must be a finite number")
-    defaulted = [n for n in feature_names if n not in values]
-    return [values.get(n, 0.0) for n in feature_names], defaulted
+        if not abs(values[name]) <= c45.MAX_MAGNITUDE:
+            raise ValidationError(f"--state: {name} must be a finite number of magnitude at "
+                                  f"most {c45.MAX_MAGNITUDE:g}")
+    missing = [n for n in feature_names if n not in values]
+    return values, missing
 
 
 def query(store: EventStore, session: str, competence: str, state: str,
-          k: int | None = None, at: int | None = None) -> dict[str, Any]:
+          k: int | None = None, at: int | None = None, fill: str | None = None
+          ) -> dict[str, Any]:
+    """The choice of ``competence`` in ``state``; features left out are an error unless
+    ``fill`` says how to complete them (see :data:`FILLS`)."""
+    if fill is not None and fill not in FILLS:
+        raise ValidationError(f"unknown --fill {fill!r}; choose {', '.join(FILLS)}")
     table, position = table_of(store, session, competence, at)
     if len(table) == 0:
         raise ValidationError(f"memory table {competence!r} is empty at position {position}")
-    x, defaulted = parse_state(state, table.feature_names)
+    values, missing = parse_state(state, table.feature_names)
+    if missing and fill is None:
+        raise ValidationError(
+            f"--state leaves out {', '.join(missing)}; give every feature, or --fill typical "
+            "to take the table's median for the ones left out"
+        )
+    filled = dict(zip(table.feature_names, _medians(table), strict=True)) if missing else {}
+    x = [values[n] if n in values else filled[n] for n in table.feature_names]
     explanation = table.explain(x, k)
     return {"session": session, "competence": competence, "at": position,
-            "state": _named(table, x), "defaulted_to_zero": defaulted,
+            "state": _named(table, x), "filled": {n: filled[n] for n in missing},
             **explanation.to_dict()}
+
+
+def _medians(table: MemoryTable) -> list[float]:
+    rows = np.asarray([features for features, _ in table.rows()], dtype=float)
+    return [float(v) for v in np.median(rows, axis=0)]
 
 
 def diff_tables(a: MemoryTable, b: MemoryTable) -> dict[str, Any]:
@@ -147,6 +171,10 @@ def diff_sessions(store: EventStore, session_a: str, session_b: str,
 # ---- C4.5 interop ------------------------------------------------------------------------
 
 def export_c45(store: EventStore, session: str, competence: str, output: Path) -> dict[str, Any]:
+    if output.suffix == ".names":
+        raise ValidationError(f"{output}: the feature names go to a .names file beside the data, "
+                              "which would overwrite it; name the data file e.g. "
+                              f"{output.with_suffix('.data').name}")
     table, position = table_of(store, session, competence)
     rows = table.rows()
     output.write_text(c45.format_c45([f for f, _ in rows], [lab for _, lab in rows]),
@@ -171,6 +199,7 @@ def read_c45(path: Path, allow_unknown_class: bool = False) -> tuple[list[str], 
 
 def import_c45(store: EventStore, path: Path, session: str, competence: str) -> dict[str, Any]:
     """Append a C4.5 table to ``competence`` in ``session`` (created if missing) as one event."""
+    check_label(competence)
     names, X, labels = read_c45(path)
     event = MemoryTableImported(competence, tuple(names), tuple(map(tuple, X.tolist())),
                                 tuple(labels), path.name)

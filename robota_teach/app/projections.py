@@ -19,7 +19,7 @@ from typing import Any
 
 from sqlalchemy import Connection
 
-from robota_teach.core.errors import NotFoundError, ValidationError
+from robota_teach.core.errors import DATA_ERRORS, NotFoundError, ValidationError
 from robota_teach.core.events import StoredEvent, canonical_json
 from robota_teach.core.projection import FoldAdapter, first_difference, fold, fold_tail
 from robota_teach.core.retraction import BOOKKEEPING
@@ -59,6 +59,7 @@ class MemoryProjections:
         self.store = store
         self._adapters = adapters
         self._live: dict[str, LiveMemory] = {}
+        self._seen_checkpoints: set[tuple[str, int]] = set()
         self._robots: dict[str, tuple[str, str]] = {}
         self._prefolded: dict[str, Any] = {}
 
@@ -83,6 +84,8 @@ class MemoryProjections:
         live = self._live.pop(stream, None)  # re-inserted only if everything below succeeds
         if live is None or live.position != tracked:
             live = self._load(adapter, stream, stored[0].position - 1)
+        if last_checkpoint is not None and not self._has_checkpoint(name, last_checkpoint):
+            last_checkpoint = None  # the row named a checkpoint that is not there
         if any(isinstance(e.event, BOOKKEEPING) for e in stored):
             history = self.store.read_all(stream=stream, until=stored[0].position - 1)
             live.state = fold_tail(adapter, live.state, list(history), stored)
@@ -108,6 +111,16 @@ class MemoryProjections:
         self.store.save_checkpoint(conn, name, live.position, state)
         live.since_checkpoint = 0
         return live.position
+
+    def _has_checkpoint(self, name: str, position: int) -> bool:
+        """Whether the checkpoint a projection row names exists (looked up once a process)."""
+        if (name, position) in self._seen_checkpoints:
+            return True
+        found = self.store.nearest_checkpoint(name, at=position)
+        if found is not None and found[0] == position:
+            self._seen_checkpoints.add((name, position))
+            return True
+        return False
 
     def _adapter(self, stream: str, stored: list[StoredEvent]) -> FoldAdapter | None:
         if stream not in self._robots:
@@ -165,16 +178,16 @@ class MemoryProjections:
             events = list(self.store.read_all(stream=stream, until=upto))
             return LiveMemory(fold(adapter, events), _last(events), len(events), len(events))
         position, text = checkpoint
-        saved = json.loads(text)
         tail = list(self.store.read_all(stream=stream, after=position, until=upto))
-        if any(isinstance(e.event, BOOKKEEPING) for e in tail):
+        loaded = None if any(isinstance(e.event, BOOKKEEPING) for e in tail) else \
+            _read_checkpoint(adapter, text)
+        if loaded is None:  # a retraction in the tail, or a damaged checkpoint (`check` says)
             events = list(self.store.read_all(stream=stream, until=upto))
             return LiveMemory(fold(adapter, events), _last(events), len(events), len(tail))
-        state = adapter.load(saved["state"])
+        state, count = loaded
         for event in tail:
             state = adapter.apply(state, event)
-        count = int(saved["events"]) + len(tail)
-        return LiveMemory(state, max(position, _last(tail)), count, len(tail))
+        return LiveMemory(state, max(position, _last(tail)), count + len(tail), len(tail))
 
     def state_at(self, session: str, position: int | None = None,
                  include_retracted: bool = False) -> tuple[Any, int]:
@@ -234,11 +247,28 @@ class MemoryProjections:
 
 
 def _tracking(saved: tuple[int, str] | None) -> tuple[int | None, int | None]:
-    """The tracked position and last checkpoint position of a stored projection row."""
+    """The tracked position and last checkpoint position of a stored projection row.
+
+    A damaged row counts as no row: the memory is folded again and the row written anew.
+    """
     if saved is None:
         return None, None
-    checkpoint = json.loads(saved[1]).get("checkpoint")
-    return saved[0], None if checkpoint is None else int(checkpoint)
+    try:
+        checkpoint = json.loads(saved[1])["checkpoint"]
+    except DATA_ERRORS:
+        return None, None
+    if checkpoint is not None and checkpoint.__class__ is not int:
+        return None, None
+    return saved[0], checkpoint
+
+
+def _read_checkpoint(adapter: FoldAdapter, text: str) -> tuple[Any, int] | None:
+    """A checkpoint's (state, event count), or None when it is damaged."""
+    try:
+        saved = json.loads(text)
+        return adapter.load(saved["state"]), int(saved["events"])
+    except DATA_ERRORS:
+        return None
 
 
 def _last(events: list[StoredEvent]) -> int:

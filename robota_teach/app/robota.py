@@ -171,6 +171,7 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
     """Present ``trigger`` to the trained doll (learning off) and record what it does."""
     current = open_live(store, session)
     world = current.world
+    trigger = units.normalise_trigger(trigger, world.keys)
     trigger_units = units.trigger_units(trigger, world.keys)
     runs = [s for s in store.list_sessions(kind="run") if s.parent == session]
     run_name = f"{session}.run{len(runs) + 1}"
@@ -178,8 +179,9 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
         **world.started.settings, "trigger": trigger, "parent_version": current.version,
     })
     performer = perform_run(started, learned_network(store, session), world.body.slots, trigger)
-    store.create_session(run_name, "robota", current.info.seed, kind="run", parent=session,
-                         settings=started.settings, first_events=run_events(performer)[1:])
+    run_name = store.create_session(run_name, "robota", current.info.seed, kind="run",
+                                    parent=session, settings=started.settings,
+                                    first_events=run_events(performer)[1:]).name
     fired = [f for f in performer.firings if f.driven]
     retrieved = [{"tick": f.tick, "unit": f.unit} for f in fired]
     result: dict[str, Any] = {

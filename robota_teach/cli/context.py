@@ -1,4 +1,9 @@
-"""The store a command works on, opened once per invocation from the global ``--db``."""
+"""The store a command works on, opened once per invocation from the global ``--db``.
+
+Only commands that create sessions (``init``, ``session new``, ``lesson run``, ``import``,
+``memory import``, ``demo``) create a missing database: any other command on a path where there
+is no database says so, and leaves no file behind.
+"""
 
 from __future__ import annotations
 
@@ -15,13 +20,17 @@ DB_ENV = "ROBOTA_TEACH_DB"
 
 
 def db_target(ctx: typer.Context) -> str:
+    """``--db`` as given (even empty, which is refused when opened), else the environment's."""
     root = ctx.find_root()
     obj = root.obj if isinstance(root.obj, dict) else {}
-    return str(obj.get("db") or os.environ.get(DB_ENV) or DEFAULT_DB)
+    given = obj.get("db")
+    if given is not None:
+        return str(given)
+    return os.environ.get(DB_ENV) or DEFAULT_DB
 
 
-def get_store(ctx: typer.Context, create: bool = True) -> EventStore:
-    """Open (creating and upgrading if ``create``) the database named by ``--db``."""
+def get_store(ctx: typer.Context, create: bool = False) -> EventStore:
+    """Open the database named by ``--db``, creating it (and upgrading it) if ``create``."""
     root = ctx.find_root()
     if not isinstance(root.obj, dict):
         root.obj = {}

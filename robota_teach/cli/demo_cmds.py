@@ -30,7 +30,7 @@ def demo(
 
     A second run reuses the sessions the first one taught and evaluates them again.
     """
-    store = get_store(ctx)
+    store = get_store(ctx, create=True)
     with progress_bar("demo") as progress:
         results = run_demo(store, progress)
     written = write_report(store, results, report)

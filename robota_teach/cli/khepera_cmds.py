@@ -52,7 +52,8 @@ def mould(
     ctx: typer.Context,
     session: SessionArg,
     action: Annotated[str, typer.Argument(help="A primitive or a learned competence.")],
-    times: Annotated[int, typer.Option("--times", min=1, help="Repeat the action.")] = 1,
+    times: Annotated[int, typer.Option("--times", min=1, max=1000,
+                                       help="Repeat the action (1 to 1000 times).")] = 1,
     continuous: Annotated[bool, typer.Option("--continuous", help="Do not stop after it.")]
     = False,
     as_json: JsonFlag = False,

@@ -12,7 +12,7 @@ from typing import Annotated
 import typer
 
 from robota_teach.cli.context import DB_ENV, DEFAULT_DB
-from robota_teach.cli.framework import VersionFlag
+from robota_teach.cli.framework import HELP_OPTIONS, VersionFlag
 from robota_teach.cli.lazy import LazyCommand, LazyGroup
 
 _TABLE = (
@@ -63,13 +63,14 @@ _TABLE = (
      "Import an exported session: all of it, or nothing if it conflicts or is malformed."),
     ("teach", "console_cmds",
      "Teach SESSION by hand in a live terminal console; press ? in it for the keys."),
-    ("session", "teach_cmds", "Create teaching sessions (and list or show them, like `sessions`)."),
+    ("session", "teach_cmds",
+     "Create, list and show teaching sessions and recorded runs (`sessions` is the same)."),
     ("lesson", "teach_cmds", "List and run built-in or user-written lessons."),
     ("drama", "robota_cmds", "Inspect and edit a Robota session's DRAMA network."),
     ("episodes", "episodes_cmds",
      "List a teaching session's episodes, and drop or restore them by number."),
     ("memory", "memory_cmds", "Show, query, diff, export, import and classify kNN memory tables."),
-    ("sessions", "store_cmds", "List and inspect teaching sessions and recorded runs."),
+    ("sessions", "store_cmds", "The `session` group under another name."),
     ("events", "store_cmds", "Read the event log."),
 )
 COMMANDS = {name: LazyCommand(f"robota_teach.cli.{module}", text) for name, module, text in _TABLE}
@@ -86,8 +87,9 @@ app = typer.Typer(
          "Example: robota-teach session new k1 --robot khepera && robota-teach mould k1 forward",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
-    add_completion=False,
+    add_completion=True,
     rich_markup_mode=None,
+    context_settings={"help_option_names": HELP_OPTIONS},
 )
 
 

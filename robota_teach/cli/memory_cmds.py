@@ -68,20 +68,25 @@ def query(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
     competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
-    state: Annotated[str, typer.Option("--state", help="name=value,... (others are 0).")],
+    state: Annotated[str, typer.Option("--state", help="name=value,... for every feature.")],
+    fill: Annotated[str | None, typer.Option(
+        "--fill", help="typical: features left out of --state take the table's median.")]
+    = None,
     k: KOption = None,
     at: At = None,
     as_json: JsonFlag = False,
 ) -> None:
     """Which action would this memory choose in a state, and why."""
-    data = memory_service.query(get_store(ctx, create=False), session, competence, state, k, at)
+    data = memory_service.query(get_store(ctx, create=False), session, competence, state, k, at,
+                                fill)
     if as_json:
         print_json(data)
         return
     console.print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes {data['votes']}"
                   + (f", tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
-    if data["defaulted_to_zero"]:
-        console.print(f"features not given, taken as 0: {', '.join(data['defaulted_to_zero'])}")
+    if data["filled"]:
+        console.print("features left out, taken as the table's median: " + ", ".join(
+            f"{name}={_num(value)}" for name, value in data["filled"].items()))
     for level in data["levels"]:
         console.print(level_table(level, data["state"], data["weights"]))
     console.print(weights_table(data["weights"]))
@@ -161,7 +166,7 @@ def import_(
 ) -> None:
     """Import a C4.5 table (a .names file beside it names the features) as events."""
     _c45_only(fmt)
-    data = memory_service.import_c45(get_store(ctx), file, session, competence)
+    data = memory_service.import_c45(get_store(ctx, create=True), file, session, competence)
     console.print(f"Imported {data['rows']} rows into {competence!r} of session {session!r}.")
 
 

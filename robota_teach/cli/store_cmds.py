@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 from rich.table import Table
 
 from robota_teach.cli.context import db_target, get_store
@@ -16,23 +17,24 @@ from robota_teach.cli.framework import (
     console,
     new_typer,
     print_json,
+    shorten,
 )
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
 from robota_teach.storage.database import describe
 from robota_teach.storage.schema import SCHEMA_VERSION
-from robota_teach.storage.transfer import import_lines
 
-sessions_app = new_typer("List and inspect teaching sessions and recorded runs.")
 events_app = new_typer("Read the event log.")
 
 
-
 def register(app: typer.Typer) -> None:
+    from robota_teach.cli.teach_cmds import session_app
+
     app.command("init")(init)
     app.command("export")(export)
     app.command("import")(import_)
-    app.add_typer(sessions_app, name="sessions")
+    # `sessions` is the same group as `session` (new, list, show), kept as an alias.
+    app.add_typer(session_app, name="sessions", hidden=True)
     app.add_typer(events_app, name="events")
 
 
@@ -43,7 +45,6 @@ def init(ctx: typer.Context) -> None:
     console.print(f"Database {where} is ready (schema version {SCHEMA_VERSION}).")
 
 
-@sessions_app.command("list")
 def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
     """List every session: teaching sessions and recorded runs."""
     store = get_store(ctx, create=False)
@@ -59,11 +60,10 @@ def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
     table.add_column("created", no_wrap=True)
     for r in rows:
         table.add_row(r["name"], r["robot"], r["kind"], str(r["events"]),
-                      r["created_at"][:16].replace("T", " ")[2:])
+                      iso_seconds(r["created_at"]))
     console.print(table)
 
 
-@sessions_app.command("show")
 def sessions_show(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="Session name.")],
@@ -80,7 +80,8 @@ def sessions_show(
         print_json(data)
         return
     for key in ("name", "robot", "kind", "parent", "seed", "created_at", "events"):
-        console.print(f"[bold]{key}[/bold]: {data[key]}")
+        value = "-" if data[key] is None else data[key]
+        console.print(f"[bold]{key}[/bold]: {escape(str(value))}", highlight=False)
     console.print(f"[bold]settings[/bold]: {json.dumps(info.settings, sort_keys=True)[:300]}")
     table = Table("event type", "count")
     for name, count in sorted(by_type.items()):
@@ -108,7 +109,7 @@ def events_list(
     table = Table("pos", "session", "ver", "type", "tick", "payload")
     for e in events:
         table.add_row(str(e.position), e.stream, str(e.version), e.event_type, str(e.tick),
-                      _short(encode(e.event)))
+                      shorten(encode(e.event), 80))
     console.print(table)
 
 
@@ -158,8 +159,10 @@ def import_(
         text = file.read_text(encoding="utf-8")
     except UnicodeDecodeError:
         raise ValidationError(f"{file} is not a robota-teach export (not UTF-8 text)") from None
+    from robota_teach.app.importing import import_session
+
     store = get_store(ctx, create=True)
-    info = import_lines(store, text.splitlines(), source=str(file))
+    info = import_session(store, text.splitlines(), source=str(file))
     console.print(f"Imported session {info.name!r} ({info.robot}).")
 
 
@@ -171,5 +174,11 @@ def _event_dict(e: StoredEvent) -> dict[str, Any]:
     }
 
 
-def _short(text: str, width: int = 80) -> str:
-    return text if len(text) <= width else text[: width - 1] + "…"
+def iso_seconds(timestamp: str) -> str:
+    """An ISO 8601 time to the second (``2026-05-01T09:30:12+00:00``)."""
+    import datetime as dt
+
+    try:
+        return dt.datetime.fromisoformat(timestamp).isoformat(timespec="seconds")
+    except ValueError:
+        return timestamp

@@ -19,7 +19,8 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
 from robota_teach.storage.store import EventStore
 
-session_app = new_typer("Create teaching sessions (and list or show them, like `sessions`).")
+session_app = new_typer("Create, list and show teaching sessions and recorded runs "
+                        "(`sessions` is the same group).")
 lesson_app = new_typer("List and run built-in or user-written lessons.")
 
 ProgressFn = Callable[[str, int, int], None]
@@ -56,7 +57,7 @@ def session_new(
     Example: `robota-teach session new doll --robot robota --drama paper`.
     """
     module = robot_module(robot)
-    store = get_store(ctx)
+    store = get_store(ctx, create=True)
     if robot == "khepera":
         if drama is not None:
             raise ValidationError("--drama applies to a robota session only")
@@ -96,7 +97,7 @@ def lesson_run(
     """Teach a lesson with its scripted teacher and print the teaching effort."""
     header = find_lesson(lesson)
     module = robot_module(header.robot)
-    store = get_store(ctx)
+    store = get_store(ctx, create=True)
     with progress_bar(f"teaching {header.name}") as progress:
         report = module.run_lesson(store, header.path, session, seed, progress=progress)
     if as_json:
@@ -325,5 +326,6 @@ def render_mapping(data: dict[str, Any]) -> None:
 def _compact(value: Any) -> str:
     import json
 
-    text = json.dumps(value, sort_keys=True)
-    return text if len(text) <= 200 else text[:199] + "…"
+    from robota_teach.cli.framework import shorten
+
+    return shorten(json.dumps(value, sort_keys=True), 200)

@@ -31,3 +31,12 @@ class NotFoundError(RobotaTeachError):
 
 class ValidationError(RobotaTeachError):
     """User-supplied input (a lesson, a world, a state, a file) is malformed."""
+
+
+DATA_ERRORS: tuple[type[BaseException], ...] = (
+    RobotaTeachError, KeyError, TypeError, ValueError, IndexError, AttributeError,
+    ArithmeticError, RecursionError,
+)
+"""What decoding, folding or simulating data it was never meant to see raises. Code that reads
+stored or imported data it cannot trust (a damaged checkpoint, an imported file) catches these
+and reports the data as bad; everywhere else they stay bugs."""

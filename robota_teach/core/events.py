@@ -30,6 +30,8 @@ class DomainEvent:
 
     event_type: ClassVar[str] = ""
     schema_version: ClassVar[int] = 1
+    robots: ClassVar[tuple[str, ...] | None] = None  # None: a stream of any robot may hold it
+    kinds: ClassVar[tuple[str, ...] | None] = None  # None: teaching sessions and runs alike
 
     def to_payload(self) -> JSONDict:
         payload = dict(self.__dict__)
@@ -67,14 +69,26 @@ _UPCASTERS: dict[tuple[str, int], Upcaster] = {}
 E = TypeVar("E", bound=type[DomainEvent])
 
 
-def event_type(name: str, version: int = 1) -> Callable[[E], E]:
-    """Class decorator: register ``cls`` as the event type ``name`` at schema ``version``."""
+def event_type(
+    name: str,
+    version: int = 1,
+    *,
+    robots: tuple[str, ...] | None = None,
+    kinds: tuple[str, ...] | None = None,
+) -> Callable[[E], E]:
+    """Class decorator: register ``cls`` as the event type ``name`` at schema ``version``.
+
+    ``robots`` and ``kinds`` say which sessions' streams may hold it (by robot, and teaching
+    session or recorded run); an import refuses it anywhere else. ``None`` allows any.
+    """
 
     def register(cls: E) -> E:
         if name in _REGISTRY and _REGISTRY[name] is not cls:
             raise ValueError(f"event type {name!r} registered twice")
         cls.event_type = name
         cls.schema_version = version
+        cls.robots = robots
+        cls.kinds = kinds
         _REGISTRY[name] = cls
         return cls
 
@@ -158,8 +172,11 @@ def from_payload(name: str, version: int, payload: JSONDict) -> DomainEvent:
             payload[key] = _from_json(value)
     try:
         return cls(**payload)
-    except TypeError as exc:
-        raise InvalidEventError(f"payload does not fit event {name!r}: {exc}") from None
+    except TypeError:
+        from robota_teach.core.validation import check_payload
+
+        check_payload(cls, payload)  # names the field
+        raise InvalidEventError(f"payload does not fit event {name!r}") from None
 
 
 def _lookup(name: str) -> type[DomainEvent]:
@@ -175,6 +192,8 @@ def _lookup(name: str) -> type[DomainEvent]:
 
 def _to_json(value: Any) -> Any:
     if isinstance(value, tuple | list):
+        if all(v.__class__ in _SCALARS for v in value):
+            return list(value)  # the common case (state vectors, table rows), without recursion
         return [_to_json(v) for v in value]
     if isinstance(value, dict):
         return {str(k): _to_json(v) for k, v in value.items()}

@@ -25,7 +25,7 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import DomainEvent, JSONDict, StoredEvent, event_type, upcaster
 
 
-@event_type("EventsRetracted", version=2)
+@event_type("EventsRetracted", version=2, kinds=("teaching",))
 @dataclass(frozen=True)
 class EventsRetracted(DomainEvent):
     """The session's events with ``from_version <= version <= to_version`` are left out.
@@ -47,7 +47,7 @@ class EventsRetracted(DomainEvent):
         return payload
 
 
-@event_type("RetractionRestored", version=2)
+@event_type("RetractionRestored", version=2, kinds=("teaching",))
 @dataclass(frozen=True)
 class RetractionRestored(DomainEvent):
     """The retraction at stream version ``retraction_version`` no longer counts.

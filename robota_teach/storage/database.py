@@ -17,6 +17,10 @@ from sqlalchemy.exc import ArgumentError, DBAPIError, NoSuchModuleError
 
 from robota_teach.core.errors import NotFoundError, RobotaTeachError
 from robota_teach.storage import migrations
+from robota_teach.storage.messages import damaged_message, first_line, mask_credentials
+
+__all__ = ["DatabaseError", "damaged_message", "describe", "first_line", "mask_credentials",
+           "open_engine", "to_url", "write_transaction"]
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
 BUSY_TIMEOUT_MS = 30_000
@@ -29,6 +33,8 @@ class DatabaseError(RobotaTeachError):
 
 def to_url(target: str) -> str:
     """A plain path means a SQLite file; anything with ``://`` is an SQLAlchemy URL."""
+    if not target.strip():
+        raise DatabaseError("the database is an empty name: give --db a file path or a URL")
     if "://" in target:
         return target
     return "sqlite:///" + str(Path(target).expanduser())
@@ -36,28 +42,48 @@ def to_url(target: str) -> str:
 
 def describe(target: str) -> str:
     """A printable name for the database that never shows a password."""
-    if "://" not in target:
-        return target
-    try:
-        return make_url(target).render_as_string(hide_password=True)
-    except ArgumentError:
-        return "the database URL"
+    return mask_credentials(target, target)
+
+
+def sqlite_path(url: str) -> Path | None:
+    """The file of a SQLite URL (any driver spelling, e.g. ``sqlite+pysqlite:///x.db``)."""
+    parsed = make_url(url)
+    if parsed.get_backend_name() != "sqlite":
+        return None
+    if not parsed.database or parsed.database == ":memory:":
+        raise DatabaseError("an in-memory SQLite database would be lost when the command ends; "
+                            "give a file path")
+    return Path(parsed.database).expanduser()
 
 
 def open_engine(target: str, create: bool = True) -> Engine:
     url = to_url(target)
     where = describe(target)
-    if url.startswith("sqlite"):
-        _inspect_sqlite_file(Path(url.removeprefix("sqlite:///")), create)
+    try:
+        path = sqlite_path(url)
+    except (ArgumentError, ValueError) as exc:
+        raise DatabaseError(f"cannot use database URL {where}: {_reason(exc)}") from None
+    if path is not None:
+        _inspect_sqlite_file(path, create)
+        url = "sqlite:///" + str(path)
     try:
         engine = _create_engine(url)
-    except (ArgumentError, NoSuchModuleError) as exc:
-        raise DatabaseError(f"cannot use database URL {where}: {exc}") from None
+    except NoSuchModuleError:
+        raise DatabaseError(f"cannot use database URL {where}: unknown kind of database "
+                            f"{make_url(url).drivername!r}") from None
+    except ImportError as exc:
+        raise DatabaseError(
+            f"cannot use database URL {where}: its driver is not installed ({exc}); for "
+            "PostgreSQL use postgresql+psycopg:// with pip install 'robota-teach[postgres]'"
+        ) from None
+    except (ArgumentError, ValueError) as exc:
+        raise DatabaseError(f"cannot use database URL {where}: {_reason(exc)}") from None
     try:
         _prepare(engine, where)
     except DBAPIError as exc:
         engine.dispose()
-        raise DatabaseError(f"cannot open {where}: {first_line(exc)}") from None
+        damaged = damaged_message(exc, where)
+        raise DatabaseError(damaged or f"cannot open {where}: {first_line(exc)}") from None
     except RobotaTeachError:
         engine.dispose()
         raise
@@ -137,7 +163,8 @@ def write_transaction(engine: Engine) -> Iterator[Connection]:
         yield conn
 
 
-def first_line(exc: BaseException) -> str:
-    """The first line of a (database driver's) error message, for a one-line report."""
-    text = str(getattr(exc, "orig", None) or exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
+def _reason(exc: BaseException) -> str:
+    text = first_line(exc)
+    if "invalid literal for int()" in text:
+        return "its port is not a number"
+    return text

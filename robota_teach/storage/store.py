@@ -7,6 +7,7 @@ versions of its stream and consecutive global positions, or none is. A stale
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import json
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -16,9 +17,15 @@ from typing import Any, NamedTuple
 from sqlalchemy import Connection, Engine, func, select
 from sqlalchemy.exc import IntegrityError
 
-from robota_teach.core.errors import ConcurrencyConflictError, NotFoundError, ValidationError
+from robota_teach.core.errors import (
+    ConcurrencyConflictError,
+    InvalidEventError,
+    NotFoundError,
+    ValidationError,
+)
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
-from robota_teach.core.session import ROBOT_KINDS, SessionStarted
+from robota_teach.core.session import ROBOT_KINDS, SessionStarted, check_session_name
+from robota_teach.core.validation import check_payload
 from robota_teach.storage import schema
 from robota_teach.storage.database import describe, open_engine, write_transaction
 
@@ -166,15 +173,25 @@ class EventStore:
         first_events: Sequence[EventLike] = (),
     ) -> SessionInfo:
         """Register a session and append its ``SessionStarted`` (plus ``first_events``)."""
-        validate_session_name(name)
+        check_session_name(name)
         if robot not in ROBOT_KINDS:
             kinds = ", ".join(ROBOT_KINDS)
             raise ValidationError(f"unknown robot {robot!r}; choose one of {kinds}")
         settings = dict(settings or {})
         started = SessionStarted(name, robot, seed, kind, parent, settings)
+        try:
+            check_payload(SessionStarted, started.to_payload())
+        except InvalidEventError as exc:
+            raise ValidationError(str(exc).replace("event 'SessionStarted': ", "")) from None
         raws = self.encode([started, *first_events])
-        info = SessionInfo(name, robot, seed, kind, parent, raws[0].recorded_at, settings)
         with self.transaction() as conn:
+            if kind == "run" and parent is not None and name.startswith(f"{parent}.run"):
+                # Concurrent runs of one session: the next free run name, chosen under the lock.
+                name = _free_run_name(conn, parent)
+                started = SessionStarted(name, robot, seed, kind, parent, settings)
+                raws[0] = dataclasses.replace(self.encode([started])[0],
+                                              recorded_at=raws[0].recorded_at)
+            info = SessionInfo(name, robot, seed, kind, parent, raws[0].recorded_at, settings)
             self.insert_session(conn, info)
             self.append_in(conn, name, raws, 0, [started, *_events_of(first_events)])
         return info
@@ -222,6 +239,14 @@ class EventStore:
         )
         conn.execute(table.insert(), {"projection": name, "position": position, "state": state})
 
+    def checkpoints(self, name: str) -> list[tuple[int, str]]:
+        """Every checkpoint of projection ``name`` as stored: (position, state text), in order."""
+        table = schema.checkpoints
+        query = (select(table.c.position, table.c.state).where(table.c.projection == name)
+                 .order_by(table.c.position))
+        with self.engine.connect() as conn:
+            return [(int(position), state) for position, state in conn.execute(query)]
+
     def nearest_checkpoint(self, name: str, *, at: int) -> tuple[int, str] | None:
         """The latest checkpoint of ``name`` at or before position ``at``."""
         table = schema.checkpoints
@@ -265,6 +290,17 @@ class EventStore:
         """The position of the log's last event; 0 for an empty log."""
         with self.engine.connect() as conn:
             return _head_position(conn)
+
+    def head_position_in(self, conn: Connection) -> int:
+        """The log's last position, read in the caller's (write) transaction."""
+        return _head_position(conn)
+
+    def stream_positions(self, stream: str) -> list[int]:
+        """The global positions of the stream's events, in version order."""
+        cols = schema.events.c
+        query = select(cols.position).where(cols.stream == stream).order_by(cols.version)
+        with self.engine.connect() as conn:
+            return [int(p) for (p,) in conn.execute(query)]
 
     def event_counts(self) -> dict[str, int]:
         """The number of events in each stream that has any."""
@@ -350,9 +386,16 @@ class EventStore:
             return [RawEvent(*row) for row in conn.execute(query)]
 
 
-def validate_session_name(name: str) -> None:
-    if not name or len(name) > 200 or not name.isprintable() or name != name.strip():
-        raise ValidationError(f"invalid session name {name!r}")
+def _free_run_name(conn: Connection, parent: str) -> str:
+    """``PARENT.runN`` with the first N from 1 that no session has."""
+    cols = schema.sessions.c
+    prefix = f"{parent}.run"
+    taken = {row[0] for row in conn.execute(
+        select(cols.name).where(cols.name.startswith(prefix, autoescape=True)))}
+    n = 1
+    while f"{prefix}{n}" in taken:
+        n += 1
+    return f"{prefix}{n}"
 
 
 def _stream_version(conn: Connection, stream: str) -> int:

@@ -9,9 +9,10 @@ simulator without re-running action selection.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Annotated, Any
 
 from robota_teach.core.events import DomainEvent, event_type, upcaster
+from robota_teach.core.validation import Between, NonNegative, OneOf, Text
 
 LEVELS = ("sequence", "task", "behaviour")
 
@@ -24,34 +25,40 @@ SCAFFOLD_CHANGES = (
     "container_removed",
 )
 
+Label = Annotated[str, Text(64)]
+Action = Annotated[str, Text(64)]
+State = tuple[float, ...]
+TEACHING = {"robots": ("khepera",), "kinds": ("teaching",)}
+RUN = {"robots": ("khepera",), "kinds": ("run",)}
 
-@event_type("LearningStarted", version=1)
+
+@event_type("LearningStarted", version=1, **TEACHING)
 @dataclass(frozen=True)
 class LearningStarted(DomainEvent):
     """The teacher pressed "start learning" for a (new or existing) competence."""
 
-    level: str
-    label: str
+    level: Annotated[str, OneOf(LEVELS)]
+    label: Label
 
 
-@event_type("MemoryKSet", version=1)
+@event_type("MemoryKSet", version=1, **TEACHING)
 @dataclass(frozen=True)
 class MemoryKSet(DomainEvent):
     """From now on competence ``label``'s memory table uses ``k`` instead of the k rule."""
 
-    label: str
-    k: int
+    label: Label
+    k: Annotated[int, Between(1, 50)]
 
 
-@event_type("LearningStopped", version=1)
+@event_type("LearningStopped", version=1, **TEACHING)
 @dataclass(frozen=True)
 class LearningStopped(DomainEvent):
     """The teacher pressed "stop learning": the episode is over, the label is usable."""
 
-    label: str
+    label: Label
 
 
-@event_type("PrimitiveMoulded", version=1)
+@event_type("PrimitiveMoulded", version=1, **TEACHING)
 @dataclass(frozen=True)
 class PrimitiveMoulded(DomainEvent):
     """One moulding step while learning.
@@ -60,21 +67,21 @@ class PrimitiveMoulded(DomainEvent):
     when the teacher chose it; ``executed`` the primitives the simulator ran for it.
     """
 
-    action: str
+    action: Action
     continuous: bool
-    state: tuple[float, ...]
-    executed: tuple[str, ...] = ()
+    state: State
+    executed: tuple[Action, ...] = ()
 
 
-@event_type("GoalMarked", version=1)
+@event_type("GoalMarked", version=1, **TEACHING)
 @dataclass(frozen=True)
 class GoalMarked(DomainEvent):
     """The teacher signalled that the task being learned has reached its goal in ``state``."""
 
-    state: tuple[float, ...]
+    state: State
 
 
-@event_type("NegativeExampleMarked", version=1)
+@event_type("NegativeExampleMarked", version=1, **TEACHING)
 @dataclass(frozen=True)
 class NegativeExampleMarked(DomainEvent):
     """In ``state``, the competence must not do ``rejected``; it should do ``action`` instead.
@@ -83,23 +90,23 @@ class NegativeExampleMarked(DomainEvent):
     the hierarchy keeps the rejected choice for explanation. ``executed`` is as in a mould.
     """
 
-    state: tuple[float, ...]
-    rejected: str
-    action: str
+    state: State
+    rejected: Action
+    action: Action
     continuous: bool = False
     executed: tuple[str, ...] = ()
 
 
-@event_type("ScaffoldChanged", version=1)
+@event_type("ScaffoldChanged", version=1, **TEACHING)
 @dataclass(frozen=True)
 class ScaffoldChanged(DomainEvent):
     """The teacher changed the environment: ``change`` is one of ``SCAFFOLD_CHANGES``."""
 
-    change: str
+    change: Annotated[str, OneOf(SCAFFOLD_CHANGES)]
     details: dict[str, Any] = field(default_factory=dict)
 
 
-@event_type("LessonTaught", version=1)
+@event_type("LessonTaught", version=1, **TEACHING)
 @dataclass(frozen=True)
 class LessonTaught(DomainEvent):
     """A lesson file's whole curriculum was taught into this session (with ``seed``); a lesson
@@ -109,7 +116,7 @@ class LessonTaught(DomainEvent):
     seed: int
 
 
-@event_type("CompetenceExecuted", version=2)
+@event_type("CompetenceExecuted", version=2, **TEACHING)
 @dataclass(frozen=True)
 class CompetenceExecuted(DomainEvent):
     """Intermediate mode: a primitive or competence was run to put the robot in place.
@@ -119,10 +126,10 @@ class CompetenceExecuted(DomainEvent):
     execution after the primitives in ``executed`` (schema version 2).
     """
 
-    action: str
+    action: Action
     continuous: bool
-    state: tuple[float, ...]
-    executed: tuple[str, ...] = ()
+    state: State
+    executed: tuple[Action, ...] = ()
     capped: bool = False
     stopped: bool = False
 
@@ -133,7 +140,7 @@ def _execution_not_stopped(payload: dict[str, Any]) -> dict[str, Any]:
     return {**payload, "stopped": False}
 
 
-@event_type("RunStepped", version=1)
+@event_type("RunStepped", version=1, **RUN)
 @dataclass(frozen=True)
 class RunStepped(DomainEvent):
     """One primitive of a recorded run: the state it was chosen in and the choice at each level.
@@ -141,17 +148,17 @@ class RunStepped(DomainEvent):
     ``chain`` goes top-down, from the competence being run to the primitive executed.
     """
 
-    step: int
-    state: tuple[float, ...]
-    chain: tuple[str, ...]
+    step: Annotated[int, NonNegative]
+    state: State
+    chain: tuple[Action, ...]
     collided: bool
 
 
-@event_type("RunFinished", version=1)
+@event_type("RunFinished", version=1, **RUN)
 @dataclass(frozen=True)
 class RunFinished(DomainEvent):
     """End of a recorded run, with its ground-truth summary (path, collisions, objects)."""
 
-    steps: int
+    steps: Annotated[int, NonNegative]
     reason: str
     summary: dict[str, Any] = field(default_factory=dict)

@@ -26,6 +26,9 @@ if TYPE_CHECKING:
 BRUTE_FORCE_ROWS = 256  # at or below this many rows a query batch is answered by brute force
 BRUTE_FORCE_SINGLE = 16384  # ... and a batch of at most SMALL_BATCH queries up to this many
 SMALL_BATCH = 4
+BRUTE_FORCE_CELLS = 4_000_000
+"""Queries x rows up to which a batch is answered by brute force: below it the exact numpy scan
+takes less time than importing scikit-learn and fitting its KD-tree (a whole process pays both)."""
 _FIRST_CANDIDATES = 32
 _BRUTE_CHUNK_CELLS = 1 << 20  # rows x queries per brute-force block
 _RELATIVE_MARGIN = 1e-9
@@ -129,7 +132,8 @@ class Snapshot:
     def levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
         """The first ``n_levels`` distance levels of each query (fewer if the table has fewer)."""
         n = len(self.points)
-        if n <= BRUTE_FORCE_ROWS or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE):
+        if (n <= BRUTE_FORCE_ROWS or len(queries) * n <= BRUTE_FORCE_CELLS
+                or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE)):
             return self._brute_levels(queries, n_levels)
         return self._tree_levels(queries, n_levels)
 

@@ -26,6 +26,8 @@ from robota_teach.core.knn._stats import (
 )
 
 MAX_K = 5
+MAX_MAGNITUDE = 1e300
+"""Largest feature value in magnitude, so that a feature's range (max - min) stays finite."""
 # (rows below this size, k): the k rule. Tables of 1000 rows or more use MAX_K.
 K_RULE: tuple[tuple[int, int], ...] = ((30, 1), (100, 2), (300, 3), (1000, 4))
 
@@ -327,8 +329,9 @@ class MemoryTable:
                 f"expected rows of {len(self._names)} features ({', '.join(self._names)}), "
                 f"got shape {matrix.shape}"
             )
-        if not np.isfinite(matrix).all():
-            raise ValidationError("feature values must be finite numbers")
+        if not (np.abs(matrix) <= MAX_MAGNITUDE).all():
+            raise ValidationError(f"feature values must be finite numbers of magnitude at most "
+                                  f"{MAX_MAGNITUDE:g}")
         return matrix + 0.0  # -0.0 becomes 0.0, as one value
 
     def _check_queries(self, X: Iterable[Sequence[float]] | np.ndarray) -> np.ndarray:

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.knn._table import MAX_MAGNITUDE
 
 _FORBIDDEN_IN_LABEL = (",", "|", "\n", "\r")
 _FORBIDDEN_IN_NAME = (",", "|", ":", "\n", "\r")
@@ -24,9 +25,60 @@ def parse_c45(
 ) -> tuple[list[str], np.ndarray, list[str]]:
     """Parse C4.5 data into (feature names, X as an (n, f) float array, labels).
 
-    With ``allow_unknown_class`` (test files to classify) a class of ``?`` is accepted and
-    returned as ``"?"``.
+    Every field is stripped of surrounding whitespace, as TiMBL reads it. With
+    ``allow_unknown_class`` (test files to classify) a class of ``?`` is accepted and returned
+    as ``"?"``. Well-formed files take a fast path (numpy's C reader); anything it cannot read
+    is parsed line by line, which names the line and field of the problem.
     """
+    parsed = _parse_fast(text, allow_unknown_class)
+    if parsed is None:
+        parsed = _parse_slow(text, allow_unknown_class)
+    X, labels, line_numbers = parsed
+    n_features = X.shape[1]
+    if names_text is None:
+        return [f"f{i}" for i in range(1, n_features + 1)], X, labels
+    classes, names = parse_names(names_text)
+    if len(names) != n_features:
+        raise ValidationError(
+            f"the names file declares {len(names)} features, the data has {n_features}"
+        )
+    declared = set(classes) | ({"?"} if allow_unknown_class else set())
+    for label, number in zip(labels, line_numbers, strict=True):
+        if label not in declared:
+            raise ValidationError(
+                f"line {number}: class {label!r} is not declared in the names file"
+            )
+    return names, X, labels
+
+
+Parsed = tuple[np.ndarray, list[str], list[int]]
+
+
+def _parse_fast(text: str, allow_unknown: bool) -> Parsed | None:
+    """The common case in one numpy pass; None when anything is unusual (the slow path then
+    finds and names it)."""
+    numbered = [(n, line) for n, line in enumerate(text.splitlines(), start=1) if line.strip()]
+    if not numbered or "_" in text:
+        return None
+    lines = [line for _, line in numbered]
+    commas = {line.count(",") for line in lines}
+    if len(commas) != 1 or min(commas) < 1:
+        return None
+    width = commas.pop()
+    try:
+        X = np.loadtxt(lines, delimiter=",", usecols=range(width), dtype=float, comments=None,
+                       ndmin=2, quotechar=None)
+    except ValueError:
+        return None
+    if not (np.abs(X) <= MAX_MAGNITUDE).all():
+        return None
+    labels = [line.rpartition(",")[2].strip() for line in lines]
+    if not all(labels) or (not allow_unknown and "?" in labels):
+        return None
+    return X, labels, [n for n, _ in numbered]
+
+
+def _parse_slow(text: str, allow_unknown: bool) -> Parsed:
     rows: list[list[float]] = []
     labels: list[str] = []
     line_numbers: list[int] = []
@@ -46,26 +98,11 @@ def parse_c45(
                 f"line {number}: {len(fields)} fields, but earlier lines have {width}"
             )
         rows.append([_number(field, number, column) for column, field in enumerate(fields[:-1], 1)])
-        labels.append(_label(fields[-1], number, allow_unknown_class))
+        labels.append(_label(fields[-1], number, allow_unknown))
         line_numbers.append(number)
     if width is None:
         raise ValidationError("the C4.5 data holds no rows")
-    n_features = width - 1
-    if names_text is None:
-        names = [f"f{i}" for i in range(1, n_features + 1)]
-    else:
-        classes, names = parse_names(names_text)
-        if len(names) != n_features:
-            raise ValidationError(
-                f"the names file declares {len(names)} features, the data has {n_features}"
-            )
-        declared = set(classes) | ({"?"} if allow_unknown_class else set())
-        for label, number in zip(labels, line_numbers, strict=True):
-            if label not in declared:
-                raise ValidationError(
-                    f"line {number}: class {label!r} is not declared in the names file"
-                )
-    return names, np.asarray(rows, dtype=float), labels
+    return np.asarray(rows, dtype=float).reshape(len(rows), width - 1), labels, line_numbers
 
 
 def parse_names(names_text: str) -> tuple[list[str], list[str]]:
@@ -136,6 +173,9 @@ def _number(field: str, line: int, column: int) -> float:
         raise ValidationError(f"line {line}: feature {column}: {field!r} is not a number") from None
     if not math.isfinite(value):
         raise ValidationError(f"line {line}: feature {column}: {field!r} is not a finite number")
+    if abs(value) > MAX_MAGNITUDE:
+        raise ValidationError(f"line {line}: feature {column}: {field!r} is beyond "
+                              f"±{MAX_MAGNITUDE:g} (feature ranges must stay finite)")
     return value
 
 

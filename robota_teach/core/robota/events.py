@@ -12,24 +12,31 @@ in a ``tick`` field so a payload is meaningful on its own.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Annotated, Any
 
 from robota_teach.core.events import DomainEvent, event_type
+from robota_teach.core.validation import Between, NonNegative, OneOf, Positive
+
+ROBOTA = {"robots": ("robota",)}
+TEACHING = {"robots": ("robota",), "kinds": ("teaching",)}
+Key = Annotated[int, Positive]
+Tick = Annotated[int, NonNegative]
+Bit = Annotated[int, OneOf((0, 1))]
 
 
-@event_type("KeyPressed", version=1)
+@event_type("KeyPressed", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class KeyPressed(DomainEvent):
-    key: int
+    key: Key
 
 
-@event_type("SwitchTouched", version=1)
+@event_type("SwitchTouched", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class SwitchTouched(DomainEvent):
     switch: str
 
 
-@event_type("DollTilted", version=1)
+@event_type("DollTilted", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class DollTilted(DomainEvent):
     """The demonstrator turned the doll; ``posture`` is the new one."""
@@ -37,7 +44,7 @@ class DollTilted(DomainEvent):
     posture: str
 
 
-@event_type("DemonstratorMoved", version=1)
+@event_type("DemonstratorMoved", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class DemonstratorMoved(DomainEvent):
     """``move`` is one of hand-left, hand-right, look-left, look-right (the demonstrator's)."""
@@ -45,52 +52,52 @@ class DemonstratorMoved(DomainEvent):
     move: str
 
 
-@event_type("SoundRecorded", version=1)
+@event_type("SoundRecorded", version=1, **TEACHING)
 @dataclass(frozen=True)
 class SoundRecorded(DomainEvent):
     """The demonstrator recorded the 2-second sound slot of ``key`` (its text stands for it)."""
 
-    key: int
+    key: Key
     text: str
 
 
-@event_type("TicksWaited", version=1)
+@event_type("TicksWaited", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class TicksWaited(DomainEvent):
-    ticks: int
+    ticks: Annotated[int, Between(1, 2**62)]
 
 
-@event_type("SensorChanged", version=1)
+@event_type("SensorChanged", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class SensorChanged(DomainEvent):
     """A sensor bit changed; a change to 1 is presented to the DRAMA unit ``unit``."""
 
     unit: str
-    value: int
-    tick: int
+    value: Bit
+    tick: Tick
 
 
-@event_type("ActuatorChanged", version=1)
+@event_type("ActuatorChanged", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class ActuatorChanged(DomainEvent):
     """A motor bit changed because the network drove it (arm up/down, head turned/centred)."""
 
     unit: str
-    value: int
-    tick: int
+    value: Bit
+    tick: Tick
 
 
-@event_type("SoundPlayed", version=1)
+@event_type("SoundPlayed", version=1, **ROBOTA)
 @dataclass(frozen=True)
 class SoundPlayed(DomainEvent):
     """The loudspeaker replayed the slot of ``key`` (2 s) because its unit became active."""
 
-    key: int
+    key: Key
     text: str
-    tick: int
+    tick: Tick
 
 
-@event_type("ConnectionsErased", version=1)
+@event_type("ConnectionsErased", version=1, **TEACHING)
 @dataclass(frozen=True)
 class ConnectionsErased(DomainEvent):
     """Every connection between the two modalities (both directions) was erased and frozen."""
@@ -99,7 +106,7 @@ class ConnectionsErased(DomainEvent):
     modality_b: str
 
 
-@event_type("KnowledgeLoaded", version=1)
+@event_type("KnowledgeLoaded", version=1, **TEACHING)
 @dataclass(frozen=True)
 class KnowledgeLoaded(DomainEvent):
     """Network parameters were downloaded into the doll (the paper's transfer of knowledge).
@@ -111,7 +118,7 @@ class KnowledgeLoaded(DomainEvent):
     params: dict[str, Any] = field(default_factory=dict)
 
 
-@event_type("ItemDemonstrated", version=1)
+@event_type("ItemDemonstrated", version=1, **TEACHING)
 @dataclass(frozen=True)
 class ItemDemonstrated(DomainEvent):
     """The scripted demonstrator finished one trial of a lesson item (ground truth for evaluate).
@@ -124,12 +131,12 @@ class ItemDemonstrated(DomainEvent):
     item: str
     trigger: str
     targets: tuple[str, ...]
-    delays: tuple[int, ...]
-    trial: int
+    delays: tuple[Tick, ...]
+    trial: Tick
     kind: str = "sequence"
 
 
-@event_type("RetrievalChecked", version=1)
+@event_type("RetrievalChecked", version=1, **TEACHING)
 @dataclass(frozen=True)
 class RetrievalChecked(DomainEvent):
     """The demonstrator checked an item with learning paused (the paper's verification press)."""
@@ -138,10 +145,10 @@ class RetrievalChecked(DomainEvent):
     trigger: str
     correct: bool
     retrieved: tuple[str, ...]
-    trial: int
+    trial: Tick
 
 
-@event_type("LessonCompleted", version=1)
+@event_type("LessonCompleted", version=1, **TEACHING)
 @dataclass(frozen=True)
 class LessonCompleted(DomainEvent):
     lesson: str

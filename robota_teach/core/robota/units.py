@@ -108,9 +108,11 @@ def check_switch(switch: str) -> str:
 
 
 def check_move(move: str) -> str:
-    if move not in MOVES:
+    """A demonstrator movement; ``hand_left`` is accepted for ``hand-left``."""
+    name = move.replace("_", "-")
+    if name not in MOVES:
         raise ValidationError(f"unknown movement {move!r}: valid movements are {', '.join(MOVES)}")
-    return move
+    return name
 
 
 def check_modality(name: str) -> str:
@@ -126,6 +128,16 @@ def check_posture(posture: str) -> str:
         valid = ", ".join(POSTURES)
         raise ValidationError(f"unknown posture {posture!r}: valid postures are {valid}")
     return posture
+
+
+def normalise_trigger(trigger: str, keys: int) -> str:
+    """``trigger`` spelled the one stored way (``touch:hand-left`` -> ``touch:hand_left``)."""
+    kind, _, arg = trigger.partition(":")
+    checks = {"key": lambda a: str(check_key(a, keys)), "touch": check_switch,
+              "show": check_move, "tilt": check_posture}
+    if kind not in checks:
+        trigger_units(trigger, keys)  # raises, naming the valid forms
+    return f"{kind}:{checks[kind](arg)}"
 
 
 def trigger_units(trigger: str, keys: int) -> list[str]:

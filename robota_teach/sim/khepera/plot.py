@@ -12,6 +12,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from robota_teach.sim.figures import png_unless_named
 from robota_teach.sim.khepera import body as B
 from robota_teach.sim.khepera.world import Pose, WorldSpec
 
@@ -81,7 +82,7 @@ def plot_run(spec: WorldSpec, path: Sequence[Pose], out_file: str, title: str = 
     import matplotlib.pyplot as plt
 
     fig = draw_run(spec, path, title=title, **details)
-    fig.savefig(out_file, dpi=110, bbox_inches="tight")
+    fig.savefig(out_file, dpi=110, bbox_inches="tight", format=png_unless_named(out_file))
     plt.close(fig)
 
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from robota_teach.core.robota.events import ActuatorChanged, SensorChanged, SoundPlayed
 from robota_teach.core.robota.units import MODALITIES, TICK_MS, modality
+from robota_teach.sim.figures import png_unless_named
 
 SLOT_TICKS = 40  # a sound slot lasts 2 s
 FONT = 9  # points: readable when printed one column wide
@@ -133,7 +134,7 @@ def plot_run(path: Path, trigger: str, stream: Sequence[Any], trigger_units: lis
             [Bar(str(r["unit"]), int(r["tick"]), 1) for r in retrieved]
     fig = draw_timeline([("demonstration (0 = the trigger's last presentation)", taught),
                          (f"retrieval by {trigger} (0 = trigger)", got)], title)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110, bbox_inches="tight", format=png_unless_named(path))
     plt.close(fig)
 
 
@@ -202,6 +203,5 @@ def plot_heatmap(path: Path, names: list[str], cf: np.ndarray, title: str,
 
     delays = np.zeros_like(cf, dtype=float) if delay_s is None else delay_s
     fig = draw_network(names, cf, delays, title)
-    fig.savefig(path, dpi=110, bbox_inches="tight")
+    fig.savefig(path, dpi=110, bbox_inches="tight", format=png_unless_named(path))
     plt.close(fig)
-
