@@ -64,13 +64,14 @@ _TABLE = (
     ("teach", "console_cmds",
      "Teach SESSION by hand in a live terminal console; press ? in it for the keys."),
     ("session", "teach_cmds",
-     "Create, list and show teaching sessions and recorded runs (`sessions` is the same)."),
+     "Create, list and show teaching sessions and recorded runs (`sessions` is the same group)."),
     ("lesson", "teach_cmds", "List and run built-in or user-written lessons."),
     ("drama", "robota_cmds", "Inspect and edit a Robota session's DRAMA network."),
     ("episodes", "episodes_cmds",
      "List a teaching session's episodes, and drop or restore them by number."),
     ("memory", "memory_cmds", "Show, query, diff, export, import and classify kNN memory tables."),
-    ("sessions", "store_cmds", "The `session` group under another name."),
+    ("sessions", "store_cmds",
+     "Create, list and show teaching sessions and recorded runs (`sessions` is the same group)."),
     ("events", "store_cmds", "Read the event log."),
 )
 COMMANDS = {name: LazyCommand(f"robota_teach.cli.{module}", text) for name, module, text in _TABLE}

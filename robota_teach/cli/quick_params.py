@@ -20,6 +20,8 @@ from typing import Any
 from typer._click.core import Context
 from typer._coercion import RuntimeParam, build_runtime_param
 
+from robota_teach.cli.framework import HELP_OPTIONS
+
 _INT = re.compile(r"[+-]?[0-9]{1,18}")
 _FLOAT = re.compile(r"[+-]?(?:[0-9]{1,30}(?:\.[0-9]{0,30})?|\.[0-9]{1,30})(?:[eE][+-]?[0-9]{1,3})?")
 
@@ -62,7 +64,7 @@ def speed_up(command: Any) -> None:
         speed_up(sub)
     params = list(getattr(command, "params", ()))
     if hasattr(command, "get_help_option"):  # made on first use, so make it now
-        params.append(command.get_help_option(Context(command)))
+        params.append(command.get_help_option(Context(command, help_option_names=HELP_OPTIONS)))
     for param in params:
         descriptor = getattr(param, "type_descriptor", None)
         if descriptor is None or not hasattr(param, "_runtime_param"):
