@@ -15,17 +15,26 @@ from robota_teach.storage.store import EventStore
 TOLERANCE = 1e-9
 
 
+DRAMA_ROBOTS = ("robota", "wheeled")  # the robots whose memory is a DRAMA network
+
+
 def network_at(store: EventStore, session: str, at: int | None = None,
                include_retracted: bool = False) -> tuple[Drama, int]:
     info = store.get_session(session)
-    if info.robot != "robota":
+    if info.robot not in DRAMA_ROBOTS:
         raise ValidationError(
-            f"session {session!r} is a {info.robot} session; DRAMA is Robota's network "
-            "(use `memory show` for a Khepera)"
+            f"session {session!r} is a {info.robot} session; DRAMA is the network of "
+            f"{' and '.join(DRAMA_ROBOTS)} sessions (use `memory show` for a Khepera)"
         )
     state, position = projections_of(store).state_at(session, at, include_retracted)
     if state.driver is None:
         raise ValidationError(f"session {session!r} has no network at position {position}")
+    if info.robot == "wheeled":
+        from robota_teach.app.wheeled_memory import ADAPTER
+
+        net = ADAPTER.network_of(state)
+        assert net is not None
+        return net, position
     return network_of(state), position
 
 

@@ -56,6 +56,10 @@ ROBOTS: dict[str, RobotSupport] = {
         "robota", "robota_teach.app.robota", "robota_teach.app.robota_memory",
         "robota_teach.app.robota_replay", "robota_teach.app.robota_runs",
     ),
+    "wheeled": RobotSupport(
+        "wheeled", "robota_teach.app.wheeled", "robota_teach.app.wheeled_memory",
+        "robota_teach.app.wheeled_replay",
+    ),
 }
 assert tuple(ROBOTS) == ROBOT_KINDS, "every robot kind needs an entry here"
 

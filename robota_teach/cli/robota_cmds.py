@@ -93,11 +93,19 @@ def record(ctx: typer.Context, session: SessionArg,
     _report(_app().record(get_store(ctx), session, key, text), as_json, f"record {key}")
 
 
-def wait(ctx: typer.Context, session: SessionArg,
-         ticks: Annotated[int, typer.Argument(help="Ticks of 50 ms to let pass.")],
+def wait(ctx: typer.Context,
+         session: Annotated[str, typer.Argument(help="A robota or wheeled teaching session.")],
+         ticks: Annotated[int, typer.Argument(
+             help="Ticks to let pass (50 ms on the doll, 100 ms on the wheeled robots).")],
          as_json: JsonFlag = False) -> None:
-    """Let TICKS ticks pass (the doll keeps acting on what it retrieves)."""
-    _report(_app().wait(get_store(ctx), session, ticks), as_json, f"wait {ticks}")
+    """Let TICKS ticks pass (the robots keep acting on what they sense and retrieve)."""
+    store = get_store(ctx)
+    if store.get_session(session).robot == "wheeled":
+        from robota_teach.cli.wheeled_cmds import wait as wait_wheeled
+
+        wait_wheeled(ctx, session, ticks, as_json)
+        return
+    _report(_app().wait(store, session, ticks), as_json, f"wait {ticks}")
 
 
 @drama_app.command("show")

@@ -42,15 +42,16 @@ def register(app: typer.Typer) -> None:
 def session_new(
     ctx: typer.Context,
     name: Annotated[str, typer.Argument(help="Name of the new session.")],
-    robot: Annotated[str, typer.Option("--robot", help="khepera or robota.")],
+    robot: Annotated[str, typer.Option("--robot", help="khepera, robota or wheeled.")],
     world: Annotated[
-        str | None, typer.Option("--world", help="Khepera: built-in world name or a world file.")
+        str | None, typer.Option(
+            "--world", help="Khepera or wheeled: built-in world name or a world file.")
     ] = None,
     keys: Annotated[int, typer.Option("--keys", min=1, help="Robota: keyboard size.")] = 8,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
     drama: Annotated[str | None, typer.Option(
-        "--drama", help="Robota: DRAMA preset, paper (equations 1-4 as printed) or robust "
-        "(the reconstruction the lessons need; the default).")] = None,
+        "--drama", help="Robota or wheeled: DRAMA preset, paper (equations 1-4 as printed) "
+        "or robust (the reconstruction the lessons need; the default).")] = None,
 ) -> None:
     """Start a teaching session for a robot, in a fresh simulated world.
 
@@ -60,11 +61,13 @@ def session_new(
     store = get_store(ctx, create=True)
     if robot == "khepera":
         if drama is not None:
-            raise ValidationError("--drama applies to a robota session only")
+            raise ValidationError("--drama applies to robota and wheeled sessions only")
         info = module.new_session(store, name, seed, world)
+    elif robot == "wheeled":
+        info = module.new_session(store, name, seed, world, drama or "robust")
     else:
         if world is not None:
-            raise ValidationError("--world applies to a khepera session only")
+            raise ValidationError("--world applies to khepera and wheeled sessions only")
         info = module.new_session(store, name, seed, keys, drama or "robust")
     preset = info.settings.get("drama_preset")
     network = f", DRAMA {preset}" if preset else ""
@@ -145,6 +148,12 @@ def run(
             raise ValidationError("--trigger applies to a robota session only")
         result = module.run(store, session, competence, world, seed, steps, plot,
                             criterion=criterion, continuous=continuous)
+    elif robot == "wheeled":
+        if trigger is not None or competence is not None or world is not None \
+                or steps is not None:
+            raise ValidationError("a wheeled run takes only --seed and --plot")
+        _khepera_only(criterion=criterion, continuous=continuous)
+        result = module.run(store, session, seed, plot)
     else:
         if trigger is None:
             raise ValidationError("a robota run needs --trigger key:K, touch:SWITCH or show:MOVE")
@@ -202,10 +211,12 @@ def evaluate(
             return
     else:
         if keep:
-            raise ValidationError("--keep applies to a khepera session; record a robota run "
-                                  "with `run --trigger`")
+            raise ValidationError("--keep applies to a khepera session; record a run with "
+                                  "`run`")
         _khepera_only(criterion=criterion, steps=steps, continuous=continuous, world=world,
                       jobs=None if jobs == 1 else jobs)
+        if competence is not None:
+            raise ValidationError("COMPETENCE applies to a khepera session only")
         result = module.evaluate(store, session)
     render_result(result, as_json)
 

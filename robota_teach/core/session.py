@@ -9,7 +9,7 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import DomainEvent, event_type
 from robota_teach.core.validation import NonNegative, OneOf, Text
 
-ROBOT_KINDS = ("khepera", "robota")
+ROBOT_KINDS = ("khepera", "robota", "wheeled")
 SESSION_KINDS = ("teaching", "run")
 MAX_NAME_LENGTH = 200
 """Longest session name (the database columns holding names are this wide)."""

@@ -1,0 +1,123 @@
+"""The wheeled-robot experiments' domain events.
+
+Acts (what a teacher did, re-applied on replay): ``WordSpoken`` (a word said by the teacher
+robot's own planner or by a person at the command line), ``LeaderDriven`` (a silent drive
+command to the teacher robot) and ``TimePassed``. Everything else is what the simulated robots
+did in answer, and is regenerated on replay: their event detectors' changes
+(``LearnerSensed``, ``LearnerActed``, ``TeacherSensed``, ``TeacherActed``) and every word that
+went on the air (``RadioSent``). The learner's DRAMA network is a fold of the learner's
+detector events and the words it heard (see :mod:`.fold`). Derived events repeat their tick in
+a ``tick`` field so a payload is meaningful on its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robota_teach.core.events import DomainEvent, event_type
+
+SPEAKERS = ("teacher", "human")
+SENDERS = ("teacher", "human", "learner")
+
+
+@event_type("WordSpoken", version=1)
+@dataclass(frozen=True)
+class WordSpoken(DomainEvent):
+    """``speaker`` (``teacher``: the teacher robot's planner; ``human``) said ``word``.
+
+    It goes on the air through the teacher robot's transmitter (whose noise may change it),
+    and the teacher robot's own receiver hears it: an action word drives its motors.
+    """
+
+    word: str
+    speaker: str
+
+
+@event_type("LeaderDriven", version=1)
+@dataclass(frozen=True)
+class LeaderDriven(DomainEvent):
+    """A silent drive command (``move``, ``turn_left``, ...) to the teacher robot's motors."""
+
+    command: str
+
+
+@event_type("TimePassed", version=1)
+@dataclass(frozen=True)
+class TimePassed(DomainEvent):
+    ticks: int
+
+
+@event_type("LearnerSensed", version=1)
+@dataclass(frozen=True)
+class LearnerSensed(DomainEvent):
+    """A learner sensor bit changed; a change to 1 is an input to its DRAMA unit."""
+
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("LearnerActed", version=1)
+@dataclass(frozen=True)
+class LearnerActed(DomainEvent):
+    """A learner motor bit changed (the motor now runs that command); a change to 1 is an
+    input to its unit, one tick after the network fired the command."""
+
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("TeacherSensed", version=1)
+@dataclass(frozen=True)
+class TeacherSensed(DomainEvent):
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("TeacherActed", version=1)
+@dataclass(frozen=True)
+class TeacherActed(DomainEvent):
+    unit: str
+    value: int
+    tick: int
+
+
+@event_type("RadioSent", version=1)
+@dataclass(frozen=True)
+class RadioSent(DomainEvent):
+    """``sender``'s transmitter put ``bits`` (the word ``word``) on the air.
+
+    ``fault`` is the transmitter noise that shaped it: ``""`` (none), ``wrong`` (another word
+    than meant), ``extra`` (a spurious word), ``late``, or ``dropped`` (meant, but nothing went
+    on the air: no one hears it). A word from the teacher or a person is
+    heard by the learner at this tick; the learner's own words are not fed back to it.
+    """
+
+    sender: str
+    word: str
+    bits: str
+    tick: int
+    fault: str = ""
+
+
+@event_type("VocabularyChecked", version=1)
+@dataclass(frozen=True)
+class VocabularyChecked(DomainEvent):
+    """The lesson's teacher checked one vocabulary with learning paused, after ``round``."""
+
+    vocabulary: str
+    round: int
+    correct: int
+    total: int
+
+
+@event_type("TeacherConfigured", version=1)
+@dataclass(frozen=True)
+class TeacherConfigured(DomainEvent):
+    """The teacher robot was set up for a lesson: which vocabularies' percepts it names by
+    itself (its fixed percept -> radio connections) and its transmitter's noise rate."""
+
+    names: tuple[str, ...]
+    noise: float
