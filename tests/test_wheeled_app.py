@@ -176,3 +176,20 @@ def test_builtin_lessons_parse_and_list_under_the_wheeled_robot(db_path):
         from robota_teach.core.wheeled.lesson_format import parse_lesson
 
         parse_lesson((path / f"{name}.toml").read_text(), name)
+
+
+def test_the_demo_teaches_a_wheeled_lesson_once_and_reuses_it(tmp_path):
+    from robota_teach.app.database import open_store
+    from robota_teach.app.demo import Experiment, run_demo
+    from robota_teach.app.integrity import check_database
+    from robota_teach.cli.demo_cmds import success_text
+
+    small = (Experiment("wheeled-compass", "Wheeled: compass", "no figures"),)
+    with open_store(str(tmp_path / "demo.db")) as store:
+        first = run_demo(store, experiments=small)
+        second = run_demo(store, experiments=small)
+        assert [r.reused for r in first + second] == [False, True]
+        assert first[0].evaluation == second[0].evaluation
+        assert set(first[0].effort) == {"rounds", "words", "seconds"}
+        assert success_text(first[0].evaluation).endswith("words right both ways")
+        assert check_database(store).ok

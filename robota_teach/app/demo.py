@@ -46,6 +46,16 @@ EXPERIMENTS = (
                "each learned in 1-3 trials; complete success"),
     Experiment("robota-sentences", "Robota: proto-sentences",
                "retrieved in grammatical order"),
+    Experiment("wheeled-actions", "Wheeled: words for turn, move, stop",
+               "learned by following (no figures)"),
+    Experiment("wheeled-compass", "Wheeled: words for the cardinal points",
+               "learned by following (no figures)"),
+    Experiment("wheeled-inclination", "Wheeled: words for up, level, down",
+               "learned on a hilly floor (no figures)"),
+    Experiment("wheeled-landmarks", "Wheeled: landmark words and places",
+               "labels and polar co-ordinates learned (no figures)"),
+    Experiment("wheeled-tour", "Wheeled: travel times between landmarks",
+               "recorded by the time parameters (no figures)"),
 )
 
 
@@ -105,6 +115,9 @@ def run_experiment(store: EventStore, experiment: Experiment,
     if header.robot == "khepera":
         evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
         run = module.run(store, name, None, None, experiment.seed, None, None)
+    elif header.robot == "wheeled":
+        evaluation = module.evaluate(store, name)
+        run = module.run(store, name, experiment.seed, None)
     else:
         evaluation = module.evaluate(store, name)
         run = module.run(store, name, experiment.trigger, None)
@@ -122,7 +135,7 @@ def teaching_effort(store: EventStore, session: str, robot: str) -> dict[str, An
     if not completed:
         return {}
     effort = dict(completed[-1].effort)  # type: ignore[attr-defined]
-    keep = ("demonstrations", "key_presses", "max_trials_per_item", "seconds")
+    keep = ("demonstrations", "key_presses", "max_trials_per_item", "rounds", "words", "seconds")
     return {key: effort[key] for key in keep if key in effort}
 
 
@@ -155,5 +168,7 @@ NEXT_COMMANDS = (
     "robota-teach drama show demo-robota-sequences --plot heatmap.png",
     "robota-teach run demo-robota-sequences --trigger key:2 --plot retrieval.png",
     "robota-teach replay demo-robota-sentences --verify",
+    "robota-teach run demo-wheeled-landmarks --plot landmarks.png",
+    "robota-teach evaluate demo-wheeled-compass --json",
     "robota-teach check",
 )

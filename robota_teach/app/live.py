@@ -86,6 +86,7 @@ from robota_teach.app.live_report import (
     StoredInfo,
 )
 from robota_teach.app.live_robota import RobotaLive
+from robota_teach.core.errors import ValidationError
 from robota_teach.storage.store import EventStore
 
 __all__ = [
@@ -108,4 +109,8 @@ def open_live(store: EventStore, session: str) -> KheperaLive | RobotaLive:
     info = store.get_session(session)
     if info.robot == "khepera":
         return KheperaLive(store, info)
-    return RobotaLive(store, info)
+    if info.robot == "robota":
+        return RobotaLive(store, info)
+    raise ValidationError(f"session {session!r} is a {info.robot} session; live teaching "
+                          "serves khepera and robota sessions (teach a wheeled one with "
+                          "radio, drive and wait)")

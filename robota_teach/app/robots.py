@@ -58,7 +58,7 @@ ROBOTS: dict[str, RobotSupport] = {
     ),
     "wheeled": RobotSupport(
         "wheeled", "robota_teach.app.wheeled", "robota_teach.app.wheeled_memory",
-        "robota_teach.app.wheeled_replay",
+        "robota_teach.app.wheeled_replay", "robota_teach.app.wheeled_runs",
     ),
 }
 assert tuple(ROBOTS) == ROBOT_KINDS, "every robot kind needs an entry here"

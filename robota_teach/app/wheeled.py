@@ -11,6 +11,7 @@ it is an action word) and letting time pass (``wait``); the learner follows.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -29,7 +30,7 @@ from robota_teach.core.wheeled.events import (
     TimePassed,
     WordSpoken,
 )
-from robota_teach.core.wheeled.lesson_format import parse_lesson
+from robota_teach.core.wheeled.lesson_format import Lesson, parse_lesson
 from robota_teach.core.wheeled.place import RING_CM, SECTOR_DEG, rings_for
 from robota_teach.core.wheeled.vocabulary import Vocabulary, default_vocabulary
 from robota_teach.sim.wheeled.arena import Arena, load_arena
@@ -198,6 +199,21 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
         "effort": effort, "events": len(new) + (1 if existing is None else 0),
         **{k: result[k] for k in ("trials", "successes", "success_rate", "accuracy")},
     }
+
+
+def teach_in_process(lesson_path: Path, seed: int, noise: float | None = None,
+                     keep_samples: bool = False) -> tuple[WheeledWorld, Lesson]:
+    """Teach a lesson to a fresh learner without a store (for measurements and tests):
+    the same world, teacher and fold as ``run_lesson``; ``noise`` overrides the lesson's."""
+    lesson = parse_lesson(Path(lesson_path).read_text(encoding="utf-8"), Path(lesson_path).name)
+    if noise is not None:
+        lesson = replace(lesson, teaching=replace(lesson.teaching, noise=noise))
+    settings = settings_for(_world_ref(lesson.world, Path(lesson_path)), lesson.vocabulary,
+                            lesson.drama, lesson.teaching.erase)
+    world = WheeledWorld(SessionStarted(lesson.name, ROBOT, seed, settings=settings))
+    world.keep_samples = keep_samples
+    teach(world, lesson, np.random.default_rng([seed, 1]))
+    return world, lesson
 
 
 def _world_ref(world: str, lesson_path: Path) -> str:

@@ -85,10 +85,9 @@ def evaluate_session(store: EventStore, session: str) -> dict[str, Any]:
     scores = {kind: evaluate_vocabulary(net, vocabulary, kind) for kind in kinds}
     result: dict[str, Any] = {"session": session, "vocabularies": scores}
     if "landmarks" in kinds:
-        landmarks = {k: p for k in arena.landmarks()
-                     if (p := arena.landmark_position(k)) is not None}
         result["places"] = evaluate_places(net, vocabulary, network.place_code(settings),
-                                           (arena.learner.x, arena.learner.y), landmarks)
+                                           (arena.learner.x, arena.learner.y),
+                                           arena.landmark_places())
     result["travel"] = travel_delays(net, timed, arena.landmarks())
     result["following"] = following(resimulate(stream).samples)
     checks = sum(s["checks"] for s in scores.values())
@@ -108,31 +107,43 @@ def run_session(store: EventStore, session: str, seed: int, plot: Path | None
     name = f"{session}.run{len(runs) + 1}"
     started = SessionStarted(name, info.robot, seed, "run", session, {
         **info.settings, "parent_version": store.stream_version(session)})
-    world = WheeledWorld(started, learner=quiet_copy(learned_network(store, session)))
+    world = perform_run(started, learned_network(store, session))
+    store.create_session(name, info.robot, seed, kind="run", parent=session,
+                         settings=started.settings, first_events=world.log[1:])
+    result = run_report(world)
+    if plot is not None:
+        result["plot"] = draw_run(world, plot)
+    return {"session": session, "run": name, **result}
+
+
+def perform_run(started: SessionStarted, net: Drama) -> WheeledWorld:
+    """The trained learner (learning off, recall on) follows the silent teacher round the
+    landmarks and over the hill; everything it says is recorded."""
+    world = WheeledWorld(started, learner=quiet_copy(net))
     world.keep_samples = True
     world.act(TeacherConfigured((), 0.0))
-    pilot, rng = Pilot(world), np.random.default_rng([seed, 2])
+    pilot, rng = Pilot(world), np.random.default_rng([started.seed, 2])
     protocols.landmarks_round(pilot, rng)
     protocols.inclination_round(pilot, rng)
     world.act(TimePassed(1))
-    store.create_session(name, info.robot, seed, kind="run", parent=session,
-                         settings=started.settings, first_events=world.log[1:])
-    said = _said(world)
-    result: dict[str, Any] = {
-        "session": session, "run": name, "seconds": seconds(world.clock),
-        "said": said, "counts": _counts(said),
-        "landmarks_named": _landmarks_named(world, said),
-        "following": following(world.samples),
-    }
-    if plot is not None:
-        from robota_teach.sim.wheeled.plot import plot_run
+    return world
 
-        plot_run(plot, world.arena, [s.teacher for s in world.samples],
-                 [s.learner for s in world.samples],
-                 [(w["sender"], w["word"], w["x"], w["y"]) for w in said],
-                 f"{name}: what the learner said as it followed the silent teacher")
-        result["plot"] = str(plot)
-    return result
+
+def run_report(world: WheeledWorld) -> dict[str, Any]:
+    said = _said(world)
+    return {"seconds": seconds(world.clock), "said": said, "counts": _counts(said),
+            "landmarks_named": _landmarks_named(world, said),
+            "following": following(world.samples)}
+
+
+def draw_run(world: WheeledWorld, out: Path) -> str:
+    from robota_teach.sim.wheeled.plot import plot_run
+
+    plot_run(out, world.arena, [s.teacher for s in world.samples],
+             [s.learner for s in world.samples],
+             [(w["sender"], w["word"], w["x"], w["y"]) for w in _said(world)],
+             f"{world.started.name}: what the learner said as it followed the silent teacher")
+    return str(out)
 
 
 def _said(world: WheeledWorld) -> list[dict[str, Any]]:

@@ -61,7 +61,8 @@ EFFORT_WORDS = {"competences": "competences", "episodes": "episodes",
                 "max_scaffolds_per_competence": "scaffolds per competence at most",
                 "max_episodes_per_scaffold": "episodes per scaffold at most",
                 "demonstrations": "demonstrations", "key_presses": "key presses",
-                "max_trials_per_item": "trials per item at most", "seconds": "s of robot time"}
+                "max_trials_per_item": "trials per item at most", "seconds": "s of robot time",
+                "rounds": "rounds", "words": "words said"}
 
 
 def effort_text(effort: dict[str, Any]) -> str:
@@ -73,9 +74,27 @@ def effort_text(effort: dict[str, Any]) -> str:
 def success_text(evaluation: dict[str, Any]) -> str:
     trials, successes = evaluation.get("trials"), evaluation.get("successes")
     rate = evaluation.get("success_rate")
+    if trials == 0 and "travel" in evaluation:
+        return travel_text(evaluation["travel"])
     text = f"{successes}/{trials} ({100 * rate:.0f}%)" if rate is not None else "-"
+    if trials and "vocabularies" in evaluation:
+        text += " words right both ways"
+    places = evaluation.get("places")
+    if places and places.get("mean_error_cm") is not None:
+        text += f"; places off by {places['mean_error_cm']:g} cm on average"
     if "max_delay_error_ticks" in evaluation:
         text += f", delays off by <= {evaluation['max_delay_error_ticks']} tick"
     if "collisions" in evaluation:
         text += f", {evaluation['collisions']} collisions"
     return text
+
+
+def travel_text(travel: list[dict[str, Any]]) -> str:
+    """How many of the landmark-to-landmark trips DRAMA recorded, and how close."""
+    recorded = [t for t in travel if t.get("recorded_s") is not None
+                and t.get("measured_mean_s") is not None]
+    if not recorded:
+        return f"{len(travel)} trips between landmarks, none recorded"
+    gaps = [abs(t["recorded_s"] - t["measured_mean_s"]) for t in recorded]
+    return (f"{len(recorded)} of {len(travel)} trips recorded, within "
+            f"{max(gaps):.1f} s of the mean measured time")

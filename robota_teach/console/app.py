@@ -24,6 +24,10 @@ class TeachApp(App[None]):
         if info.kind != "teaching":
             raise ValidationError(f"session {session!r} is a recorded {info.kind}; the console "
                                   "teaches a teaching session")
+        if info.robot not in ("khepera", "robota"):
+            raise ValidationError(f"session {session!r} is a {info.robot} session; the console "
+                                  "teaches khepera and robota sessions (teach a wheeled one "
+                                  "with radio, drive and wait)")
         self.store, self.session_name, self.robot = store, session, info.robot
         self.realtime = realtime
         self.teaching = self._open()

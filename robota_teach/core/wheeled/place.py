@@ -50,15 +50,20 @@ class PlaceCode:
         sectors = _nearest_two(bearing / self.sector_deg, self.sectors, wrap=True)
         return (*(self.dist_unit(k) for k in rings), *(self.bearing_unit(k) for k in sectors))
 
-    def decode(self, units: list[str]) -> tuple[float, float] | None:
-        """The point (dx, dy) a recall of dist and bearing units stands for; None if either
-        co-ordinate was not recalled."""
-        radii = [_centre(u) for u in units if u.startswith("dist:")]
-        angles = [math.radians(_centre(u)) for u in units if u.startswith("bearing:")]
+    def decode(self, units: list[str], weights: list[float] | None = None
+               ) -> tuple[float, float] | None:
+        """The point (dx, dy) a recall of dist and bearing units stands for: the mean of the
+        rings' centres and the circular mean of the sectors' centres, each unit weighted (by
+        default equally); None if either co-ordinate was not recalled."""
+        w = weights if weights is not None else [1.0] * len(units)
+        radii = [(_centre(u), k) for u, k in zip(units, w, strict=True) if u.startswith("dist:")]
+        angles = [(math.radians(_centre(u)), k) for u, k in zip(units, w, strict=True)
+                  if u.startswith("bearing:")]
         if not radii or not angles:
             return None
-        r = sum(radii) / len(radii)
-        b = math.atan2(sum(math.sin(a) for a in angles), sum(math.cos(a) for a in angles))
+        r = sum(c * k for c, k in radii) / sum(k for _c, k in radii)
+        b = math.atan2(sum(math.sin(a) * k for a, k in angles),
+                       sum(math.cos(a) * k for a, k in angles))
         return r * math.sin(b), r * math.cos(b)
 
 

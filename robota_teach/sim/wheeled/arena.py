@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import math
 import tomllib
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from robota_teach.core.errors import NotFoundError, ValidationError
 
 WORLDS_DIR = Path(__file__).resolve().parent / "worlds"
+LandmarkPlace = tuple[tuple[float, float], Callable[[float, float], float]]
 DEFAULT_WORLD = "hill-arena"
 
 
@@ -83,6 +85,32 @@ class Arena:
         if kind == "lamp":
             return None if self.lamp is None else (self.lamp.x, self.lamp.y)
         return None if self.foil is None else self.foil.centre
+
+    def sensed_distance(self, kind: str, x: float, y: float) -> float:
+        """How far the point (x, y) is from where a robot's centre is when it senses the
+        landmark: touching the box, on the foil, in the lamp's light (0 there)."""
+        from robota_teach.sim.wheeled.body import ROBOT_RADIUS
+
+        if kind == "lamp" and self.lamp is not None:
+            return max(0.0, math.hypot(x - self.lamp.x, y - self.lamp.y) - self.lamp.radius)
+        rect = self.box if kind == "box" else self.foil
+        if rect is None:
+            raise ValueError(f"the arena has no {kind}")
+        cx = min(max(x, rect.x), rect.x + rect.width)
+        cy = min(max(y, rect.y), rect.y + rect.height)
+        gap = math.hypot(x - cx, y - cy)
+        if kind == "box":
+            return abs(gap - ROBOT_RADIUS) if gap > 0 else ROBOT_RADIUS
+        return gap
+
+    def landmark_places(self) -> dict[str, LandmarkPlace]:
+        """Each landmark's centre and the distance from a point to where it is sensed."""
+        out: dict[str, LandmarkPlace] = {}
+        for kind in self.landmarks():
+            centre = self.landmark_position(kind)
+            assert centre is not None
+            out[kind] = (centre, partial(self.sensed_distance, kind))
+        return out
 
     def landmarks(self) -> tuple[str, ...]:
         return tuple(k for k in ("box", "lamp", "foil") if self.landmark_position(k) is not None)

@@ -8,7 +8,7 @@ doll's lessons pause a memory span between trials for the same reason). Before a
 teacher waits until the learner has caught up and stopped.
 
 - ``actions``: a turn (45 to 130 degrees, towards free space), a short silent drive that
-  lines the learner up behind, then a move (40 to 110 cm); the turn and the move are said as
+  lines the learner up behind, then a move (80 to 150 cm); the turn and the move are said as
   their words and ended with ``stop``; the words drive the teacher's motors (its fixed
   radio -> motor connections), and the learner, following, does the same;
 - ``compass``: a quarter turn to face a cardinal point with room ahead, then a short drive;
@@ -35,6 +35,7 @@ from robota_teach.sim.wheeled.pilot import WALL_MARGIN, Pilot, clear_path
 SETTLE = 6  # ticks of stillness after a turn that is not an episode of its own
 QUIET_MARGIN = 10  # ticks beyond the learner's memory span between two episodes
 CATCH_UP = 150  # ticks the teacher waits at most for the learner to stop behind it
+KEEP_UP = 60  # ticks the touring teacher waits at most for the learner to come close
 CROSSING = 40.0  # cm beyond a hill's foot where a crossing starts and ends
 LANDMARK_RUN = 45.0  # cm the teacher runs up to and past a lamp or a foil
 FOLLOW_ON = 60.0  # cm the teacher drives on after a change of slope before it stops
@@ -208,14 +209,19 @@ def landmarks_round(pilot: Pilot, rng: np.random.Generator) -> None:
 
 
 def tour_round(pilot: Pilot, rng: np.random.Generator) -> None:
-    """The landmarks in a fixed order, one after the other without standing still, so that
-    the learner can record how long it takes from each to the next."""
-    for kind in pilot.world.arena.landmarks():
-        visit(pilot, kind, rng, _settle)
+    """The landmarks in a fixed order and by the same ways each time (the choices are drawn
+    from a Generator seeded afresh for each landmark), without standing still, so that the
+    learner can record how long it takes from each to the next."""
+    for n, kind in enumerate(pilot.world.arena.landmarks()):
+        visit(pilot, kind, np.random.default_rng(n), _keep_up)
 
 
-def _settle(pilot: Pilot) -> None:
-    pilot.pause(SETTLE)
+def _keep_up(pilot: Pilot) -> None:
+    """Wait, a little at most, for the learner to come within following distance."""
+    for _ in range(KEEP_UP):
+        if pilot.world.sim.distance() < 60.0:
+            return
+        pilot.step()
 
 
 def visit(pilot: Pilot, kind: str, rng: np.random.Generator, still: Still) -> None:
@@ -238,7 +244,6 @@ def visit_area(pilot: Pilot, kind: str, rng: np.random.Generator, still: Still) 
             (sx, sy), (ex, ey) = run
             pilot.go_to(sx, sy)
             still(pilot)
-            caught_up(pilot)
             pilot.go_to(ex, ey)
             return
         detour = random_point(arena, rng, pilot.pose.x, pilot.pose.y, 40.0, 120.0)
@@ -283,7 +288,6 @@ def visit_box(pilot: Pilot, rng: np.random.Generator, still: Still) -> None:
         ax, ay = ax + (half - CORNER_GAP) * lx, ay + (half - CORNER_GAP) * ly
         pilot.go_to(ax, ay)
         still(pilot)
-        caught_up(pilot)
         pilot.go_to(fx, fy, until=pilot.touching)
         pilot.pause(SETTLE)
         _round_corner(pilot, normal, fx, fy, rng)

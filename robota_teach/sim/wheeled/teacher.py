@@ -5,7 +5,8 @@ vocabulary's percepts by itself (``TeacherConfigured``: its fixed percept -> rad
 connections, and its transmitter's noise); the action words it says as it drives. It teaches
 one round at a time (see :mod:`.protocols`); from round ``min_rounds`` on, if the lesson checks,
 it checks the vocabulary with learning paused (``VocabularyChecked``) and moves on once every
-word is right both ways. Then come the rounds of the landmark tour, if any.
+word is right both ways (and, for the landmarks, once the places their words recall are within
+the stated bound). Then come the rounds of the landmark tour, if any.
 """
 
 from __future__ import annotations
@@ -16,9 +17,10 @@ from typing import Any
 import numpy as np
 
 from robota_teach.core.robota.events import LessonCompleted
-from robota_teach.core.wheeled.evaluation import evaluate_vocabulary, quiet_copy
+from robota_teach.core.wheeled.evaluation import evaluate_places, evaluate_vocabulary, quiet_copy
 from robota_teach.core.wheeled.events import RadioSent, TeacherConfigured, VocabularyChecked
 from robota_teach.core.wheeled.lesson_format import Lesson
+from robota_teach.core.wheeled.network import place_code
 from robota_teach.core.wheeled.units import seconds
 from robota_teach.sim.wheeled import protocols
 from robota_teach.sim.wheeled.pilot import Pilot
@@ -72,8 +74,16 @@ def teach(world: WheeledWorld, lesson: Lesson, rng: np.random.Generator,
 
 
 def _checked(world: WheeledWorld, kind: str, round_no: int) -> bool:
-    result = evaluate_vocabulary(quiet_copy(world.net), world.vocabulary, kind)
+    """Every word right both ways (and, for the landmarks, their places within the bound)."""
+    net = quiet_copy(world.net)
+    result = evaluate_vocabulary(net, world.vocabulary, kind)
     world.act(VocabularyChecked(kind, round_no, result["correct"], result["checks"]))
+    if kind == "landmarks":
+        arena = world.arena
+        places = evaluate_places(net, world.vocabulary, place_code(world.started.settings),
+                                 (arena.learner.x, arena.learner.y), arena.landmark_places())
+        if not places["within_bound"]:
+            return False
     return bool(result["correct"] == result["checks"])
 
 
