@@ -27,7 +27,7 @@ from robota_teach.core.errors import ValidationError
 
 SessionArg = Annotated[str, typer.Argument(help="A robota teaching session.")]
 
-drama_app = new_typer("Inspect and edit a Robota session's DRAMA network.")
+drama_app = new_typer("Inspect and edit a Robota or wheeled session's DRAMA network.")
 
 
 def register(app: typer.Typer) -> None:
