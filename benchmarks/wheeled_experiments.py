@@ -1,6 +1,7 @@
 """The wheeled-robot experiments' figures: every built-in lesson at several seeds, clean and noisy.
 
-Run: ``python3 benchmarks/wheeled_experiments.py [--seeds 1,2,3] [--noise 0,0.3]``. Teaches
+Run: ``python3 benchmarks/wheeled_experiments.py [--seeds 1,2,3] [--noise 0,0.3]
+[--drama paper|robust] [--lessons wheeled-actions,...]``. Teaches
 each lesson in process (no store) and prints, per lesson, seed and noise: the rounds the
 teacher needed, the accuracy both ways (and the strict reading), the landmarks' place errors,
 the follower's distance to the teacher, the tour's travel times, and the robot time taught.
@@ -31,9 +32,10 @@ VOCABULARY_LESSONS = ("wheeled-actions", "wheeled-compass", "wheeled-inclination
                       "wheeled-landmarks")
 
 
-def measure(name: str, seed: int, noise: float) -> str:
+def measure(name: str, seed: int, noise: float, preset: str | None = None) -> str:
     started = time.perf_counter()
-    world, lesson = teach_in_process(LESSONS / f"{name}.toml", seed, noise, keep_samples=True)
+    world, lesson = teach_in_process(LESSONS / f"{name}.toml", seed, noise, keep_samples=True,
+                                     preset=preset)
     net = quiet_copy(world.net)
     gaps = [math.hypot(s.teacher.x - s.learner.x, s.teacher.y - s.learner.y)
             for s in world.samples]
@@ -75,19 +77,24 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", default="1,2,3")
     parser.add_argument("--noise", default="0,0.3")
+    parser.add_argument("--drama", choices=("paper", "robust"), default=None,
+                        help="DRAMA preset instead of the lessons' (robust)")
+    parser.add_argument("--lessons", default=",".join((*VOCABULARY_LESSONS, "wheeled-tour")))
     args = parser.parse_args()
+    chosen = args.lessons.split(",")
     seeds = [int(s) for s in args.seeds.split(",")]
     noises = [float(n) for n in args.noise.split(",")]
     print("| lesson | seed | noise | rounds | accuracy | word->percept | percept->word | exact "
           "| places: sensed / centre error, cm | follow mean / p95 / max, cm | travel "
           "(recorded vs measured, trips in memory) | robot s | wall s |")
     print("|" + "---|" * 13)
-    for name in VOCABULARY_LESSONS:
+    for name in (n for n in VOCABULARY_LESSONS if n in chosen):
         for noise in noises:
             for seed in seeds:
-                print(measure(name, seed, noise), flush=True)
-    for seed in seeds:
-        print(measure("wheeled-tour", seed, 0.0), flush=True)
+                print(measure(name, seed, noise, args.drama), flush=True)
+    if "wheeled-tour" in chosen:
+        for seed in seeds:
+            print(measure("wheeled-tour", seed, 0.0, args.drama), flush=True)
 
 
 if __name__ == "__main__":

@@ -193,3 +193,15 @@ def test_the_demo_teaches_a_wheeled_lesson_once_and_reuses_it(tmp_path):
         assert set(first[0].effort) == {"rounds", "words", "seconds"}
         assert success_text(first[0].evaluation).endswith("words right both ways")
         assert check_database(store).ok
+
+
+def test_a_wheeled_session_takes_a_drama_preset_and_records_every_parameter(db_path):
+    result = cli(db_path, "session", "new", "p", "--robot", "wheeled", "--drama", "paper")
+    assert result.exit_code == 0 and "DRAMA paper" in result.stdout
+    settings = json.loads(cli(db_path, "sessions", "show", "p", "--json").stdout)["settings"]
+    assert settings["drama_preset"] == "paper"
+    assert settings["drama"]["decay"] == 0.96 and settings["drama"]["robust_tp"] is False
+    assert cli(db_path, "radio", "p", "move", "--ticks", "20").exit_code == 0
+    assert '"ok": true' in cli(db_path, "replay", "p", "--verify", "--json").stdout
+    bad = cli(db_path, "session", "new", "q", "--robot", "wheeled", "--drama", "fast")
+    assert bad.exit_code == 1 and "unknown DRAMA preset 'fast'" in bad.stderr

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from robota_teach.app.wheeled_eval import evaluate_session, run_session
+from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.events import DomainEvent
 from robota_teach.core.session import SessionStarted
@@ -46,9 +47,12 @@ ROBOT = "wheeled"
 
 def settings_for(world: str | None = None, vocabulary: Vocabulary | None = None,
                  drama: dict[str, Any] | None = None,
-                 erase: tuple[tuple[str, str], ...] = ()) -> dict[str, Any]:
-    """A new session's settings: its arena, vocabulary, place code, DRAMA parameters, and the
-    modality pairs its learner does not associate (the predefined bias plus ``erase``)."""
+                 erase: tuple[tuple[str, str], ...] = (),
+                 preset: str = DEFAULT_PRESET) -> dict[str, Any]:
+    """A new session's settings: its arena, vocabulary, place code, DRAMA preset and every
+    parameter it resolves to with the wheeled defaults and ``drama`` over it (so a later change
+    of a preset cannot change what a stored session means), and the modality pairs its learner
+    does not associate (the predefined bias plus ``erase``)."""
     name, arena = load_arena(world)
     words = vocabulary if vocabulary is not None else default_vocabulary()
     settings: dict[str, Any] = {
@@ -56,16 +60,18 @@ def settings_for(world: str | None = None, vocabulary: Vocabulary | None = None,
         "vocabulary": words.to_list(),
         "place": {"rings": rings_for(arena.width, arena.height), "ring_cm": RING_CM,
                   "sector_deg": SECTOR_DEG},
-        "drama": {**network.DRAMA_DEFAULTS, **(drama or {})},
+        "drama_preset": preset,
+        "drama": DramaParams.preset(preset, {**network.DRAMA_DEFAULTS,
+                                             **(drama or {})}).to_dict(),
         "bias": [list(pair) for pair in (*network.BIAS, *erase)],
     }
     network.build_learner(settings)  # validates the DRAMA parameters and the vocabulary
     return settings
 
 
-def new_session(store: EventStore, name: str, seed: int, world: str | None = None
-                ) -> SessionInfo:
-    return store.create_session(name, ROBOT, seed, settings=settings_for(world))
+def new_session(store: EventStore, name: str, seed: int, world: str | None = None,
+                drama: str = DEFAULT_PRESET) -> SessionInfo:
+    return store.create_session(name, ROBOT, seed, settings=settings_for(world, preset=drama))
 
 
 class _Session:
@@ -168,8 +174,8 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
     if existing is None:
         world_ref = _world_ref(lesson.world, Path(lesson_path))
         use_seed = lesson.seed if seed is None else seed
-        settings = settings_for(world_ref, lesson.vocabulary, lesson.drama,
-                                lesson.teaching.erase)
+        settings = settings_for(world_ref, lesson.vocabulary, lesson.drama_overrides,
+                                lesson.teaching.erase, lesson.drama_preset)
         world = WheeledWorld(SessionStarted(name, ROBOT, use_seed, settings=settings))
         version, rng = 1, np.random.default_rng([use_seed, 1])
     else:
@@ -202,14 +208,18 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
 
 
 def teach_in_process(lesson_path: Path, seed: int, noise: float | None = None,
-                     keep_samples: bool = False) -> tuple[WheeledWorld, Lesson]:
+                     keep_samples: bool = False, preset: str | None = None
+                     ) -> tuple[WheeledWorld, Lesson]:
     """Teach a lesson to a fresh learner without a store (for measurements and tests):
-    the same world, teacher and fold as ``run_lesson``; ``noise`` overrides the lesson's."""
+    the same world, teacher and fold as ``run_lesson``; ``noise`` and the DRAMA ``preset``
+    override the lesson's."""
     lesson = parse_lesson(Path(lesson_path).read_text(encoding="utf-8"), Path(lesson_path).name)
     if noise is not None:
         lesson = replace(lesson, teaching=replace(lesson.teaching, noise=noise))
+    if preset is not None:
+        lesson = replace(lesson, drama={**lesson.drama, "preset": preset})
     settings = settings_for(_world_ref(lesson.world, Path(lesson_path)), lesson.vocabulary,
-                            lesson.drama, lesson.teaching.erase)
+                            lesson.drama_overrides, lesson.teaching.erase, lesson.drama_preset)
     world = WheeledWorld(SessionStarted(lesson.name, ROBOT, seed, settings=settings))
     world.keep_samples = keep_samples
     teach(world, lesson, np.random.default_rng([seed, 1]))

@@ -11,7 +11,7 @@ import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
-from robota_teach.core.drama import DramaParams
+from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.wheeled.vocabulary import (
     VOCABULARIES,
@@ -50,7 +50,15 @@ class Lesson:
     world: str  # a built-in arena name or a file path
     teaching: Teaching
     vocabulary: Vocabulary
-    drama: dict[str, Any] = field(default_factory=dict)
+    drama: dict[str, Any] = field(default_factory=dict)  # preset and parameter overrides
+
+    @property
+    def drama_preset(self) -> str:
+        return str(self.drama.get("preset", DEFAULT_PRESET))
+
+    @property
+    def drama_overrides(self) -> dict[str, Any]:
+        return {k: v for k, v in self.drama.items() if k != "preset"}
 
 
 class _Where:
@@ -105,7 +113,8 @@ def parse_lesson(text: str, filename: str = "lesson.toml") -> Lesson:
     if not isinstance(drama, dict):
         raise where.error(None, "drama", "must be a table of DRAMA parameters")
     try:
-        DramaParams.from_dict(dict(drama))
+        DramaParams.preset(str(drama.get("preset", DEFAULT_PRESET)),
+                           {k: v for k, v in drama.items() if k != "preset"})
     except ValidationError as exc:
         raise where.error("drama", None, str(exc)) from None
     return Lesson(name, str(data.get("description", "")), seed, world, teaching, vocabulary,

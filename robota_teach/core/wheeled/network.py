@@ -24,7 +24,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from robota_teach.core.drama import Drama, DramaParams
+from robota_teach.core.drama import DEFAULT_PRESET, Drama, DramaParams
+from robota_teach.core.errors import ValidationError
 from robota_teach.core.wheeled.place import PlaceCode
 from robota_teach.core.wheeled.units import MOTORS, motor_unit, sensor_units
 from robota_teach.core.wheeled.vocabulary import Vocabulary
@@ -77,7 +78,12 @@ def teacher_units(vocabulary: Vocabulary) -> list[str]:
 
 
 def params_of(settings: dict[str, Any]) -> DramaParams:
-    return DramaParams.from_dict(dict(settings.get("drama", {})))
+    """The DRAMA parameters of a session: its preset (``drama_preset``, paper or robust) with
+    the parameters its settings carry (``drama``, every parameter the preset resolved to)."""
+    overrides = settings.get("drama", {})
+    if not isinstance(overrides, dict):
+        raise ValidationError("the session's DRAMA parameters must be a table")
+    return DramaParams.preset(str(settings.get("drama_preset", DEFAULT_PRESET)), overrides)
 
 
 def build_learner(settings: dict[str, Any]) -> Drama:
