@@ -50,6 +50,14 @@ def find_lesson(name_or_file: str) -> LessonHeader:
     raise NotFoundError(f"no lesson named {name_or_file!r}; built-in lessons: {names}")
 
 
+def read_lesson_text(path: Path) -> str:
+    """A lesson file's text, or a ValidationError naming the file."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ValidationError(f"cannot read lesson {path}: {exc}") from None
+
+
 def read_header(path: Path) -> LessonHeader:
     try:
         data: dict[str, Any] = tomllib.loads(path.read_text(encoding="utf-8"))

@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 
+from robota_teach.app.lessons import read_lesson_text
 from robota_teach.app.live_robota import RobotaLive
 from robota_teach.app.live_session import create_session
 from robota_teach.core.drama import DEFAULT_PRESET, DramaParams, check_knowledge
@@ -104,11 +105,7 @@ def run_lesson(
     store: EventStore, lesson_path: Path, session: str | None, seed: int | None,
     progress: Progress | None = None,
 ) -> dict[str, Any]:
-    try:
-        text = Path(lesson_path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValidationError(f"cannot read lesson {lesson_path}: {exc}") from None
-    lesson = parse_lesson(text, Path(lesson_path).name)
+    lesson = parse_lesson(read_lesson_text(lesson_path), Path(lesson_path).name)
     name = session or lesson.name
     existing = _find(store, name)
     if existing is None:

@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from robota_teach.app.lessons import read_lesson_text
 from robota_teach.app.wheeled_eval import evaluate_session, run_session
 from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import NotFoundError, ValidationError
@@ -164,11 +165,7 @@ def wait(store: EventStore, name: str, ticks: int) -> dict[str, Any]:
 
 def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: int | None,
                progress: Progress | None = None) -> dict[str, Any]:
-    try:
-        text = Path(lesson_path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValidationError(f"cannot read lesson {lesson_path}: {exc}") from None
-    lesson = parse_lesson(text, Path(lesson_path).name)
+    lesson = parse_lesson(read_lesson_text(lesson_path), Path(lesson_path).name)
     name = session or lesson.name
     existing = _find(store, name)
     if existing is None:
@@ -213,7 +210,7 @@ def teach_in_process(lesson_path: Path, seed: int, noise: float | None = None,
     """Teach a lesson to a fresh learner without a store (for measurements and tests):
     the same world, teacher and fold as ``run_lesson``; ``noise`` and the DRAMA ``preset``
     override the lesson's."""
-    lesson = parse_lesson(Path(lesson_path).read_text(encoding="utf-8"), Path(lesson_path).name)
+    lesson = parse_lesson(read_lesson_text(lesson_path), Path(lesson_path).name)
     if noise is not None:
         lesson = replace(lesson, teaching=replace(lesson.teaching, noise=noise))
     if preset is not None:
