@@ -86,7 +86,7 @@ def test_a_bad_preset_is_refused_before_anything_is_written(tmp_path):
     assert bad.stderr.strip() == (
         "Error: unknown DRAMA preset 'literal': valid presets are paper, robust")
     wrong = cli(db, "session", "new", "k", "--robot", "khepera", "--drama", "paper")
-    assert wrong.stderr.strip() == "Error: --drama applies to a robota session only"
+    assert wrong.stderr.strip() == "Error: --drama applies to robota and wheeled sessions only"
     assert sha256(db) == before
 
 
