@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from robota_teach.app.wheeled import teach_in_process
+from robota_teach.app.wheeled_eval import following
 from robota_teach.core.wheeled import network
 from robota_teach.core.wheeled.evaluation import (
     evaluate_places,
@@ -27,7 +28,7 @@ LESSONS = Path(__file__).resolve().parent.parent / "robota_teach" / "lessons"
 
 
 def taught(name: str, seed: int, noise: float | None = None) -> tuple[WheeledWorld, Lesson]:
-    return teach_in_process(LESSONS / f"{name}.toml", seed, noise)
+    return teach_in_process(LESSONS / f"{name}.toml", seed, noise, keep_samples=True)
 
 
 @pytest.mark.slow
@@ -41,6 +42,7 @@ def test_each_vocabulary_reaches_its_thresholds(lesson, seed, noise):
     (kind,) = plan.teaching.vocabularies
     score = evaluate_vocabulary(net, world.vocabulary, kind)
     assert score["accuracy"] >= (1.0 if noise == 0 else 0.9), score["items"]
+    assert following(world.samples)["within_bound"], following(world.samples)
     if kind == "landmarks":
         arena = world.arena
         places = evaluate_places(net, world.vocabulary, network.place_code(world.started.settings),

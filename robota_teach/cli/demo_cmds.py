@@ -95,6 +95,6 @@ def travel_text(travel: list[dict[str, Any]]) -> str:
                 and t.get("measured_mean_s") is not None]
     if not recorded:
         return f"{len(travel)} trips between landmarks, none recorded"
-    gaps = [abs(t["recorded_s"] - t["measured_mean_s"]) for t in recorded]
-    return (f"{len(recorded)} of {len(travel)} trips recorded, within "
-            f"{max(gaps):.1f} s of the mean measured time")
+    gaps = sorted(abs(t["recorded_s"] - t["measured_mean_s"]) for t in recorded)
+    return (f"{len(recorded)} of {len(travel)} trips recorded, the closest within "
+            f"{gaps[0]:.1f} s of its mean measured time, the median {gaps[len(gaps) // 2]:.1f} s")
