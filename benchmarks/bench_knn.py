@@ -208,7 +208,6 @@ def main() -> None:
         return
     if shutil.which("timbl") is None:
         sys.exit("timbl is not installed: the baseline cannot be measured")
-    import sklearn.neighbors  # noqa: F401  (load once, so "build" times the build only)
     rng = np.random.default_rng(2006)
     sizes, repeats = ((1_000, 10_000), 2) if args.quick else ((1_000, 10_000, 100_000), 3)
     print(

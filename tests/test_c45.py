@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.knn import c45
 from robota_teach.core.knn.c45 import format_c45, format_names, parse_c45, parse_names
 
 
@@ -84,3 +85,16 @@ def test_unknown_class_is_allowed_for_files_to_classify() -> None:
     assert labels == ["?", "a"]
     _, _, labels = parse_c45("1,?\n", "a.\nx: continuous.\n", allow_unknown_class=True)
     assert labels == ["?"]
+
+
+def test_labels_with_underscores_take_the_fast_reader() -> None:
+    text = "1.5,2,turn_left\n3,-4e2, raise_arm \n"
+    assert c45._parse_fast(text, allow_unknown=False) is not None
+    names, X, labels = c45.parse_c45(text)
+    assert X.tolist() == [[1.5, 2.0], [3.0, -400.0]]
+    assert labels == ["turn_left", "raise_arm"]
+
+
+def test_an_underscore_in_a_number_is_refused_even_beside_underscore_labels() -> None:
+    with pytest.raises(ValidationError, match="line 2: feature 1: '1_000' is not a number"):
+        c45.parse_c45("1,2,turn_left\n1_000,2,turn_left\n")

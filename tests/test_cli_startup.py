@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import given, settings
@@ -103,6 +104,17 @@ def test_the_fast_conversion_gives_what_typer_gives(annotation: type, info: dict
     for value in PLAIN_VALUES:
         full, quick = conversions(annotation, info, value)
         assert repr(quick) == repr(full) and type(quick) is type(full), (annotation, info, value)
+
+
+def test_the_fast_conversion_of_a_path_gives_what_typer_gives(tmp_path: Path) -> None:
+    (tmp_path / "data.c45").write_text("1,a\n")
+    (tmp_path / "locked").write_text("")
+    (tmp_path / "locked").chmod(0)
+    values = ["data.c45", str(tmp_path / "data.c45"), str(tmp_path), str(tmp_path / "locked"),
+              str(tmp_path / "missing" / "x.db"), "-", "~/x", "a b", "", "a\0b", 3]
+    for value in values:
+        full, quick = conversions(Path, {}, value)
+        assert repr(quick) == repr(full) and type(quick) is type(full), value
 
 
 @settings(max_examples=300, deadline=None)

@@ -181,7 +181,7 @@ def test_tables_with_different_order_are_not_equal() -> None:
     assert table_of([[1], [2]], ["a", "b"]) != table_of([[2], [1]], ["b", "a"])
 
 
-def test_tree_search_gives_the_same_answers_as_brute_force(
+def test_leaf_index_gives_the_same_answers_as_brute_force(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     rng = np.random.default_rng(5)
@@ -193,11 +193,36 @@ def test_tree_search_gives_the_same_answers_as_brute_force(
     queries = np.column_stack([rng.integers(0, 6, 300), rng.uniform(-0.1, 1.1, (300, 2))])
     table = MemoryTable(["a", "b", "c"])
     table.add_many(rows, labels)
-    via_tree = {k: table.predict(queries, k=k) for k in (1, 2, 5)}
-    monkeypatch.setattr(memory_search, "BRUTE_FORCE_ROWS", 10**9)
-    monkeypatch.setattr(memory_search, "BRUTE_FORCE_SINGLE", 10**9)
-    for k, expected in via_tree.items():
+    for name in ("BRUTE_FORCE_ROWS", "BRUTE_FORCE_SINGLE", "BRUTE_FORCE_CELLS"):
+        monkeypatch.setattr(memory_search, name, 0)
+    via_index = {k: table.predict(queries, k=k) for k in (1, 2, 5)}
+    for name in ("BRUTE_FORCE_ROWS", "BRUTE_FORCE_SINGLE", "BRUTE_FORCE_CELLS"):
+        monkeypatch.setattr(memory_search, name, 10**9)
+    for k, expected in via_index.items():
         assert table.predict(queries, k=k) == expected
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_leaf_index_finds_the_same_levels_as_brute_force(seed: int) -> None:
+    """Levels (points, distances, bits) equal: ties on a grid, a constant column, an overlap
+    column (range below DBL_EPSILON), continuous values, and queries beyond the table."""
+    rng = np.random.default_rng(seed)
+    n = 2500
+    rows = np.column_stack([rng.integers(0, 5, n), rng.uniform(0, 1, n).round(1), np.full(n, 3.0),
+                            np.where(rng.random(n) < 0.5, 0.0, 1e-20), rng.normal(0, 50, n)])
+    labels = [["a", "b", "c"][int(v)] for v in rng.integers(0, 3, n)]
+    table = MemoryTable(["grid", "tenths", "constant", "overlap", "wide"])
+    table.add_many(rows, labels)
+    snapshot = table._fitted()
+    queries = np.vstack([rows[rng.choice(n, 60)],
+                         rows[rng.choice(n, 60)] * rng.uniform(0.5, 2.0, (60, 5)) + 1.0])
+    for n_levels in (1, 4, 6):
+        indexed = snapshot._indexed_levels(queries, n_levels)
+        brute = snapshot._brute_levels(queries, n_levels)
+        assert [[(lv.distance, lv.points.tolist(), lv.distances.tolist()) for lv in found]
+                for found in indexed] == \
+            [[(lv.distance, lv.points.tolist(), lv.distances.tolist()) for lv in found]
+             for found in brute]
 
 
 # ------------------------------------------------------------------ bad input

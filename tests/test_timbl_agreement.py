@@ -85,14 +85,13 @@ def generated_table(seed: int, n: int = 150) -> tuple[np.ndarray, list[str], np.
     return rows, labels, np.vstack([copies, inside, outside])
 
 
-@pytest.mark.parametrize("search", ["brute force", "kd-tree"])
+@pytest.mark.parametrize("search", ["brute force", "leaf index"])
 @pytest.mark.parametrize("seed", range(6))
 def test_predictions_and_weights_agree_with_timbl(
     seed: int, search: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    if search == "kd-tree":
-        monkeypatch.setattr(memory_search, "BRUTE_FORCE_ROWS", 0)
-        monkeypatch.setattr(memory_search, "BRUTE_FORCE_SINGLE", 0)
+    if search == "leaf index":
+        force_leaf_index(monkeypatch)
     rows, labels, queries = generated_table(seed)
     table = MemoryTable(["grid", "cont", "constant", "half", "wide"])
     table.add_many(rows, labels)
@@ -115,8 +114,19 @@ def test_incrementally_built_table_agrees_with_timbl(seed: int, tmp_path: Path) 
     assert table.predict(queries) == expected
 
 
-def test_large_table_through_the_tree_index_agrees(tmp_path: Path) -> None:
-    """Above the brute-force size the KD-tree proposes candidates; results must not change."""
+def force_leaf_index(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every query batch through the leaf index, however small."""
+    for name in ("BRUTE_FORCE_ROWS", "BRUTE_FORCE_SINGLE", "BRUTE_FORCE_CELLS"):
+        monkeypatch.setattr(memory_search, name, 0)
+
+
+@pytest.mark.parametrize("search", ["brute force", "leaf index"])
+def test_large_table_agrees_by_either_search(
+    search: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Big tables are searched through the leaf index; results must not change."""
+    if search == "leaf index":
+        force_leaf_index(monkeypatch)
     rng = np.random.default_rng(7)
     n = 3000
     rows = np.column_stack([rng.integers(0, 8, n), rng.uniform(0, 1, (n, 3)).round(2)])

@@ -5,32 +5,30 @@ order, ``|(x - s) / range| * w`` is added to a running sum (features whose range
 DBL_EPSILON use the overlap metric instead: ``w`` if the values differ, else 0). Rows whose
 distances differ by less than DBL_EPSILON form one *level*. Identical rows are searched once, as
 one *point* with class counts (as TiMBL's instance tree stores them), so big piles of equal
-states cost no more than one. A scikit-learn KD-tree over the points scaled by ``w / range``
-(Manhattan) proposes candidates; a candidate set is only used when it
-provably holds every row of the levels asked for, otherwise the search widens and finally falls
-back to brute force.
+states cost no more than one. Small searches compute every point's distance; bigger batches
+visit the leaves of a k-d partition (:mod:`._leaves`) nearest box first, and stop only when the
+next box is provably beyond the last level asked for, so a level is never cut short.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from robota_teach.core.knn._leaves import LeafIndex
 from robota_teach.core.knn._stats import EPSILON
 
-if TYPE_CHECKING:
-    from sklearn.neighbors import NearestNeighbors
-
-BRUTE_FORCE_ROWS = 256  # at or below this many rows a query batch is answered by brute force
+BRUTE_FORCE_ROWS = 256  # at or below this many points a query batch is answered by brute force
 BRUTE_FORCE_SINGLE = 16384  # ... and a batch of at most SMALL_BATCH queries up to this many
 SMALL_BATCH = 4
-BRUTE_FORCE_CELLS = 4_000_000
-"""Queries x rows up to which a batch is answered by brute force: below it the exact numpy scan
-takes less time than importing scikit-learn and fitting its KD-tree (a whole process pays both)."""
+BRUTE_FORCE_CELLS = 2_000_000
+"""Queries x points up to which a batch is answered by brute force (below it the full scan costs
+less than building the leaf index)."""
 _FIRST_CANDIDATES = 32
-_BRUTE_CHUNK_CELLS = 1 << 20  # rows x queries per brute-force block
+_LEAF_CANDIDATES = 128  # points first taken from the nearest leaves of each query
+_BRUTE_CHUNK_CELLS = 1 << 18  # points x queries per brute-force block
+_QUERY_CHUNK = 64  # queries whose leaf bounds are computed together
 _RELATIVE_MARGIN = 1e-9
 
 
@@ -56,8 +54,8 @@ class Snapshot:
     ranges: np.ndarray
     overlap: np.ndarray
     permutation: list[int]
-    _tree: NearestNeighbors | None = None
-    _scale: np.ndarray | None = None
+    _columns: np.ndarray | None = None  # points.T, contiguous: one feature's values together
+    _index: LeafIndex | None = None
 
     @classmethod
     def build(
@@ -108,6 +106,25 @@ class Snapshot:
                 total += np.abs((query[..., j] - rows[..., j]) / self.ranges[j]) * self.weights[j]
         return total
 
+    def all_distances(self, queries: np.ndarray) -> np.ndarray:
+        """(queries, points): every TiMBL distance, with the same operations as
+        :meth:`exact_distances` (so the same bits), one feature column at a time."""
+        if self._columns is None:
+            self._columns = np.ascontiguousarray(self.points.T)
+        total = np.zeros((len(queries), len(self.points)), dtype=float)
+        term = np.empty_like(total)
+        for j in self.permutation:
+            column, value = self._columns[j], queries[:, j, None]
+            if self.overlap[j]:
+                np.multiply(column != value, self.weights[j], out=term)
+            else:
+                np.subtract(value, column, out=term)
+                np.divide(term, self.ranges[j], out=term)
+                np.abs(term, out=term)
+                np.multiply(term, self.weights[j], out=term)
+            total += term
+        return total
+
     def contributions(self, query: np.ndarray, row: np.ndarray) -> list[float]:
         """Each feature's term of the distance between a query and one row."""
         terms = []
@@ -118,16 +135,16 @@ class Snapshot:
                 terms.append(float(abs((query[j] - row[j]) / self.ranges[j]) * self.weights[j]))
         return terms
 
-    def tree(self) -> NearestNeighbors:
-        if self._tree is None:
-            from sklearn.neighbors import NearestNeighbors  # slow import: only when needed
+    def scale(self) -> np.ndarray:
+        """Per feature, the factor that makes scaled Manhattan distances lower bounds of TiMBL
+        distances: ``w / range``, and 0 for overlap features and weights below 0."""
+        safe_ranges = np.where(self.overlap, 1.0, self.ranges)
+        return np.where(self.overlap, 0.0, np.maximum(self.weights, 0.0) / safe_ranges)
 
-            safe_ranges = np.where(self.overlap, 1.0, self.ranges)
-            scale = np.where(self.overlap, 0.0, np.maximum(self.weights, 0.0) / safe_ranges)
-            self._scale = scale
-            self._tree = NearestNeighbors(algorithm="kd_tree", metric="manhattan")
-            self._tree.fit(self.points * scale)
-        return self._tree
+    def index(self) -> LeafIndex:
+        if self._index is None:
+            self._index = LeafIndex(self.points * self.scale())
+        return self._index
 
     def levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
         """The first ``n_levels`` distance levels of each query (fewer if the table has fewer)."""
@@ -135,53 +152,103 @@ class Snapshot:
         if (n <= BRUTE_FORCE_ROWS or len(queries) * n <= BRUTE_FORCE_CELLS
                 or (len(queries) <= SMALL_BATCH and n <= BRUTE_FORCE_SINGLE)):
             return self._brute_levels(queries, n_levels)
-        return self._tree_levels(queries, n_levels)
+        return self._indexed_levels(queries, n_levels)
 
     def _brute_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
         chunk = max(1, _BRUTE_CHUNK_CELLS // max(1, len(self.points)))
         found: list[list[Level]] = []
         for start in range(0, len(queries), chunk):
-            block = queries[start : start + chunk]
-            distances = self.exact_distances(block[:, None, :], self.points[None, :, :])
+            distances = self.all_distances(queries[start : start + chunk])
             found.extend(levels_of(row, n_levels) for row in distances)
         return found
 
-    def _tree_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
-        tree = self.tree()
-        assert self._scale is not None
-        scaled = queries * self._scale
-        n = len(self.points)
-        take = min(n, max(_FIRST_CANDIDATES, 4 * n_levels))
-        results: list[list[Level] | None] = [None] * len(queries)
-        pending = np.arange(len(queries))
-        while len(pending) and take < n // 4:
-            approx, index = tree.kneighbors(scaled[pending], n_neighbors=take)
-            exact = self.exact_distances(queries[pending][:, None, :], self.points[index])
-            still = []
-            for row, q in enumerate(pending):
-                found = group_levels(index[row], exact[row], n_levels)
-                last = found[-1].distance
-                margin = _RELATIVE_MARGIN * abs(last) + 4 * EPSILON
-                if len(found) < n_levels:
-                    still.append(q)
-                elif approx[row, -1] > last + margin:
-                    results[q] = found
-                else:  # the last level may go on past the candidates: take all within reach
-                    results[q] = self._within(queries[q], scaled[q], last + 2 * margin, n_levels)
-            pending = np.asarray(still, dtype=np.int64)
-            take *= 4
-        for q, levels in zip(pending, self._brute_levels(queries[pending], n_levels), strict=True):
-            results[q] = levels
-        return [found for found in results if found is not None]
+    def _indexed_levels(self, queries: np.ndarray, n_levels: int) -> list[list[Level]]:
+        index = self.index()
+        scale = self.scale()
+        found: list[list[Level]] = []
+        for start in range(0, len(queries), _QUERY_CHUNK):
+            block = queries[start : start + _QUERY_CHUNK]
+            bounds = index.bounds(block * scale)
+            results: list[list[Level] | None] = [None] * len(block)
+            pending = np.arange(len(block))
+            reach = max(1, -(-_LEAF_CANDIDATES // index.padded.shape[1]))
+            while len(pending) and reach < len(index):
+                # the reach nearest leaves, then the nearest of the others at column reach
+                nearest = np.argpartition(bounds[pending], reach, axis=1)
+                beyond = np.take_along_axis(bounds[pending], nearest[:, reach, None], axis=1)
+                done = self._levels_in_leaves(block[pending], nearest[:, :reach], beyond[:, 0],
+                                              n_levels)
+                for q, levels in zip(pending.tolist(), done, strict=True):
+                    results[q] = levels
+                pending = pending[[levels is None for levels in done]]
+                reach *= 4
+            for q in pending.tolist():
+                ranking = np.argsort(bounds[q], kind="stable")
+                results[q] = self._levels_by_leaves(block[q], ranking, bounds[q][ranking],
+                                                    n_levels)
+            found.extend(levels for levels in results if levels is not None)
+        return found
 
-    def _within(
-        self, query: np.ndarray, scaled: np.ndarray, radius: float, n_levels: int
-    ) -> list[Level]:
-        """Levels from every row whose tree distance is within radius (it never exceeds the
-        exact distance by more than rounding, so no row of the levels is missed)."""
-        index = self.tree().radius_neighbors(scaled[None, :], radius=radius)[1][0]
-        index = np.asarray(index, dtype=np.int64)
-        return group_levels(index, self.exact_distances(query, self.points[index]), n_levels)
+    def _levels_in_leaves(self, queries: np.ndarray, leaves: np.ndarray, next_bounds: np.ndarray,
+                          n_levels: int) -> list[list[Level] | None]:
+        """For each query, its levels among the points of its ``leaves`` when they provably
+        are its first levels (the next leaf's box lies beyond the last one), else None."""
+        if self._columns is None:
+            self._columns = np.ascontiguousarray(self.points.T)
+        ids = self.index().padded[leaves].reshape(len(queries), -1)
+        missing = ids < 0
+        ids = np.where(missing, 0, ids)
+        total = np.zeros(ids.shape, dtype=float)
+        for j in self.permutation:
+            column, value = self._columns[j][ids], queries[:, j, None]
+            if self.overlap[j]:
+                total += (column != value) * self.weights[j]
+            else:
+                total += np.abs((value - column) / self.ranges[j]) * self.weights[j]
+        total[missing] = np.inf
+        order = np.argsort(total, axis=1, kind="stable")
+        ids = np.take_along_axis(ids, order, axis=1)
+        total = np.take_along_axis(total, order, axis=1)
+        width = ids.shape[-1]
+        ends = np.zeros((n_levels + 1, len(queries)), dtype=np.int64)
+        rows = np.arange(len(queries))
+        for level in range(n_levels):
+            first = total[rows, np.minimum(ends[level], width - 1)]
+            ends[level + 1] = np.count_nonzero(total - first[:, None] < EPSILON, axis=1)
+        last = total[rows, np.minimum(ends[n_levels - 1], width - 1)]
+        limit = last + _RELATIVE_MARGIN * np.abs(last) + 4 * EPSILON
+        proven = (ends[n_levels] > ends[n_levels - 1]) & (next_bounds > limit)
+        return [_levels_from(ids[q], total[q], ends[:, q]) if proven[q] else None
+                for q in range(len(queries))]
+
+    def _levels_by_leaves(self, query: np.ndarray, leaves: np.ndarray, bounds: np.ndarray,
+                          n_levels: int) -> list[Level]:
+        """Visit leaves nearest box first until the next box is beyond the last level: no point
+        left unvisited can then join or precede a level found (its distance exceeds the box's,
+        up to rounding far below the margin)."""
+        index = self.index()
+        wanted = max(_FIRST_CANDIDATES, 4 * n_levels)
+        taken, reach = 0, max(1, -(-wanted // max(1, len(self.points) // len(index))))
+        ids = np.empty(0, dtype=np.int64)
+        distances = np.empty(0, dtype=float)
+        while True:
+            reach = min(reach, len(leaves))
+            new = index.members(leaves[taken:reach])
+            ids = np.concatenate((ids, new))
+            distances = np.concatenate(
+                (distances, self.exact_distances(query, self.points[new])))
+            taken = reach
+            found = group_levels(ids, distances, n_levels)
+            if taken == len(leaves):
+                return found
+            last = found[-1].distance
+            limit = last + _RELATIVE_MARGIN * abs(last) + 4 * EPSILON
+            if len(found) < n_levels:
+                reach = 2 * taken
+            elif bounds[taken] > limit:
+                return found
+            else:  # every leaf whose box is within reach of the last level
+                reach = max(taken + 1, int(np.searchsorted(bounds, limit, side="right")))
 
 
 def levels_of(distances: np.ndarray, n_levels: int) -> list[Level]:
@@ -197,6 +264,16 @@ def levels_of(distances: np.ndarray, n_levels: int) -> list[Level]:
         if len(found) == n_levels and boundary - found[-1].distance >= EPSILON:
             return found
         take *= 4
+
+
+def _levels_from(ids: np.ndarray, distances: np.ndarray, ends: np.ndarray) -> list[Level]:
+    """Levels from points sorted by distance, level i being ``ends[i]:ends[i + 1]``."""
+    levels = []
+    for start, end in zip(ends[:-1].tolist(), ends[1:].tolist(), strict=True):
+        members = np.argsort(ids[start:end], kind="stable")
+        levels.append(Level(distance=float(distances[start]), points=ids[start:end][members],
+                            distances=distances[start:end][members]))
+    return levels
 
 
 def group_levels(candidates: np.ndarray, distances: np.ndarray, n_levels: int) -> list[Level]:

@@ -58,9 +58,11 @@ def _parse_fast(text: str, allow_unknown: bool) -> Parsed | None:
     """The common case in one numpy pass; None when anything is unusual (the slow path then
     finds and names it)."""
     numbered = [(n, line) for n, line in enumerate(text.splitlines(), start=1) if line.strip()]
-    if not numbered or "_" in text:
+    if not numbered:
         return None
     lines = [line for _, line in numbered]
+    if "_" in text and any("_" in line.rpartition(",")[0] for line in lines):
+        return None  # float() reads 1_000; TiMBL does not (labels may hold "_")
     commas = {line.count(",") for line in lines}
     if len(commas) != 1 or min(commas) < 1:
         return None
