@@ -6,11 +6,11 @@ checks the session is a khepera one and the action is known) and prints the outc
 
 from __future__ import annotations
 
-import math
 from typing import Annotated, Any
 
 import typer
 
+from robota_teach.app.khepera_scaffold import scaffold_details
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, print_json
 from robota_teach.cli.render import changes_text, pose_text, say, stored_text
@@ -131,41 +131,3 @@ def scaffold(
             f"scaffold {change}")
 
 
-def scaffold_details(change: str, value: str | None, oid: str | None, material: str | None,
-                     name: str | None, x: float | None, y: float | None,
-                     heading_deg: float | None, barcode: str | None) -> dict[str, Any]:
-    """The event details of a scaffold change, from the command-line arguments."""
-
-    def need(option: str, given: object) -> Any:
-        if given is None:
-            raise ValidationError(f"scaffold {change} needs --{option}")
-        return given
-
-    if change == "lamp":
-        if value not in ("on", "off"):
-            raise ValidationError("scaffold lamp needs 'on' or 'off'")
-        return {"on": value == "on"}
-    if value is not None:
-        raise ValidationError(f"scaffold {change} takes no positional value ({value!r})")
-    if change == "object-place":
-        return {"id": need("id", oid), "material": need("material", material),
-                "x": need("x", x), "y": need("y", y)}
-    if change == "object-remove":
-        return {"id": need("id", oid)}
-    if change == "robot-move":
-        return {"x": need("x", x), "y": need("y", y),
-                "heading": math.radians(need("heading-deg", heading_deg))}
-    if change == "container-place":
-        details: dict[str, Any] = {"name": need("name", name), "x": need("x", x),
-                                   "y": need("y", y)}
-        if barcode is not None:
-            try:
-                details["barcode"] = [int(b) for b in barcode.split(",")]
-            except ValueError:
-                raise ValidationError(f"--barcode must be comma-separated integers, got "
-                                      f"{barcode!r}") from None
-        return details
-    if change == "container-remove":
-        return {"name": need("name", name)}
-    raise ValidationError(f"unknown scaffold {change!r}; expected one of object-place, "
-                          "object-remove, lamp, robot-move, container-place, container-remove")

@@ -46,7 +46,7 @@ def scaffold_fields(change: str | None, teaching: KheperaTeaching
 
 def scaffold_details(change: str, answer: dict[str, str]) -> dict[str, Any]:
     """Event details from a scaffold form, built by the very function ``scaffold`` uses."""
-    from robota_teach.cli.khepera_cmds import scaffold_details as from_arguments
+    from robota_teach.app.khepera_scaffold import scaffold_details as from_arguments
     from robota_teach.core.errors import ValidationError
 
     def number(key: str) -> float | None:

@@ -63,7 +63,7 @@ def lesson_of(lesson: str) -> Lesson:
 class RobotaEnv(gym.Env[np.ndarray, np.int64]):
     """The doll taught by an agent playing the demonstrator (see the module docstring)."""
 
-    metadata = {"render_modes": []}
+    metadata: dict[str, Any] = {"render_modes": []}
 
     def __init__(self, lesson: str = "robota-sequences", max_steps: int = 2000) -> None:
         from robota_teach.app.robota import settings_for
