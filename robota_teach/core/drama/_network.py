@@ -265,38 +265,32 @@ class Drama:
             newest = self._newest()
         if self._fixed_out:
             assert newest is not None
-            wired = [(u, i) for u, last in newest.items() if u in self._fixed_out
-                     for i in self._fixed_out[u].fire.get(now - last, ())]
-            out.update([i for _u, i in wired] if p.fixed_exempt
-                       else self._winners(wired, newest))
+            src, tgt = _candidates(self._fixed_out, newest, now)
+            out.update(tgt if p.fixed_exempt else self._winners(src, tgt, newest))
         if recall:
             cues = self._input_tick if p.cues_are_inputs else newest
             assert cues is not None
-            learned = [(c, i) for c, t in cues.items()
-                       for i in self._schedule(c).fire.get(now - t, ())]
-            if learned:
-                out.update(self._winners(learned, cues))
+            src, tgt = _candidates({c: self._schedule(c) for c in cues}, cues, now)
+            if tgt:
+                out.update(self._winners(src, tgt, cues))
         return out
 
-    def _winners(self, candidates: list[tuple[int, int]], sources: dict[int, int]
-                 ) -> list[int]:
-        """Eq. 4, second condition: the targets of the candidate connections src -> target
-        whose cf beats max(cf from the active sources into target) / T.
+    def _winners(self, src: list[int], tgt: list[int], sources: dict[int, int]) -> list[int]:
+        """Eq. 4, second condition: the targets of the candidate connections src -> tgt whose
+        cf beats max(cf from the active sources into the target) / T.
 
         The sources are the cues (``cues_are_inputs``) or every active unit; fixed connections
         are left out of the maximum when ``fixed_exempt``.
         """
-        if len(sources) == 1 or not candidates:
-            return [i for _s, i in candidates]
-        pairs = np.array(candidates, dtype=np.intp)
+        if len(sources) == 1 or not tgt:
+            return tgt
         rows = np.fromiter(sources, dtype=np.intp, count=len(sources))
-        targets, where = np.unique(pairs[:, 1], return_inverse=True)
-        column = self._cf[np.ix_(rows, targets)]
+        js, is_ = np.array(src, dtype=np.intp), np.array(tgt, dtype=np.intp)
+        column = self._cf[np.ix_(rows, is_)]
         if self.params.fixed_exempt:
-            column = np.where(self._fixed[np.ix_(rows, targets)], 0.0, column)
-        best = column.max(axis=0)
-        wins = self._cf[pairs[:, 0], pairs[:, 1]] > best[where] / self.params.T
-        return pairs[wins, 1].tolist()
+            column = np.where(self._fixed[np.ix_(rows, is_)], 0.0, column)
+        wins = self._cf[js, is_] > column.max(axis=0) / self.params.T
+        return is_[wins].tolist()
 
     def _schedule(self, cue: int) -> Schedule:
         sched = self._sched.get(cue)
@@ -511,6 +505,21 @@ class Drama:
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Drama:
         return self.copy()
+
+
+def _candidates(schedules: dict[int, Schedule], stamps: dict[int, int], now: int
+                ) -> tuple[list[int], list[int]]:
+    """The connections (sources, targets, as two lists) whose schedule fires at ``now``."""
+    src: list[int] = []
+    tgt: list[int] = []
+    for u, last in stamps.items():
+        sched = schedules.get(u)
+        if sched is not None:
+            targets = sched.fire.get(now - last)
+            if targets:
+                src.extend([u] * len(targets))
+                tgt.extend(targets)
+    return src, tgt
 
 
 def _stamp(trace: dict[int, int], units: Iterable[int], now: int) -> None:

@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 from bisect import bisect_left, bisect_right
 from collections.abc import Collection, Mapping
-from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -27,18 +26,28 @@ FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
 
-class Schedule(NamedTuple):
-    """What a source fires: ``fire[age]`` = targets at that age of the source; ``ages`` sorted."""
+class Schedule:
+    """What a source fires: ``fire[age]`` = targets at that age of the source; ``ages`` sorted
+    (computed when first asked for: only the idle path needs it)."""
 
-    ages: tuple[int, ...]
-    fire: Mapping[int, Collection[int]]
+    __slots__ = ("_ages", "fire")
+
+    def __init__(self, fire: Mapping[int, Collection[int]]) -> None:
+        self.fire = fire
+        self._ages: tuple[int, ...] | None = None
+
+    @property
+    def ages(self) -> tuple[int, ...]:
+        if self._ages is None:
+            self._ages = tuple(sorted(self.fire))
+        return self._ages
 
     @classmethod
     def of(cls, fire: Mapping[int, Collection[int]]) -> Schedule:
-        return cls(tuple(sorted(fire)), fire)
+        return cls(fire)
 
 
-NOTHING = Schedule((), {})
+NOTHING = Schedule({})
 
 
 def cue_schedule(tp_row: FloatArray, cf_row: FloatArray, fixed_row: npt.NDArray[np.bool_],
@@ -123,7 +132,7 @@ class RowCache:
                     ages[target] = when
                 for age in when:
                     fire.setdefault(age, set()).add(target)
-        return Schedule(tuple(sorted(fire)), fire)
+        return Schedule(fire)
 
     def ages_of(self, offset: float) -> tuple[int, ...]:
         """The source ages (lag included) at which a connection with this offset fires."""

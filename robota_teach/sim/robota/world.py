@@ -19,6 +19,7 @@ from the checkpoint on for a resumed one.
 
 from __future__ import annotations
 
+import heapq
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -81,7 +82,7 @@ class RobotaWorld:
         self.clock = 0
         self.log: list[NewEvent] = [NewEvent(started, 0)]
         self.firings: list[Firing] = []
-        self._pending: list[tuple[int, int, DomainEvent]] = []
+        self._pending: list[tuple[int, int, DomainEvent]] = []  # a heap by (tick, seq)
         self._seq = 0
 
     # ---- building ---------------------------------------------------------------------------
@@ -170,8 +171,9 @@ class RobotaWorld:
         self.fold.driver.settle(until, self._on_fired)  # type: ignore[union-attr]
         self._write(self.body.due(until))
         self.clock = until
-        ready = sorted(p for p in self._pending if p[0] < until)
-        self._pending = [p for p in self._pending if p[0] >= until]
+        ready = []
+        while self._pending and self._pending[0][0] < until:
+            ready.append(heapq.heappop(self._pending))
         self.log.extend(NewEvent(event, tick) for tick, _seq, event in ready)
 
     def _sense(self, at: int, event: DomainEvent) -> None:
@@ -219,7 +221,7 @@ class RobotaWorld:
 
     def _emit(self, tick: int, event: DomainEvent) -> None:
         self._seq += 1
-        self._pending.append((tick, self._seq, event))
+        heapq.heappush(self._pending, (tick, self._seq, event))
 
     # ---- checkpoints -----------------------------------------------------------------------
 
@@ -242,7 +244,7 @@ class RobotaWorld:
             "pending_tick": self.fold.pending_tick,
             "pending_inputs": list(self.fold.pending),
             "pending": [[tick, seq, e.event_type, e.schema_version, encode(e)]
-                        for tick, seq, e in self._pending],
+                        for tick, seq, e in sorted(self._pending, key=lambda p: p[1])],
         }
 
     def _restore(self, data: Mapping[str, Any]) -> None:
@@ -264,6 +266,7 @@ class RobotaWorld:
         self.fold.pending = [str(u) for u in data["pending_inputs"]]
         self._pending = [(int(t), int(n), decode(str(name), int(version), str(text)))
                          for t, n, name, version, text in data["pending"]]
+        heapq.heapify(self._pending)
 
     # ---- reading ---------------------------------------------------------------------------
 
