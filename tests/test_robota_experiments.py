@@ -6,6 +6,7 @@ import dataclasses
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from robota_teach.app import robota as app
 from robota_teach.core.robota.lesson_format import Lesson, parse_lesson
@@ -91,3 +92,35 @@ def test_noisy_lesson_through_the_app_is_recorded_and_seeded(store, tmp_path):
     assert first["effort"] == second["effort"] and first["effort"]["noise"] == 0.3
     assert [e.event for e in store.read_stream("a")][1:] == [
         e.event for e in store.read_stream("b")][1:]
+
+
+def _noisy_counts(drama: dict, seeds: range) -> tuple[int, int]:
+    right = 0
+    for name in ("robota-sequences", "robota-sentences"):
+        accuracy, _most = _noisy_accuracy(name, seeds, drama)
+        right += round(accuracy * len(lesson(name).items) * len(seeds))
+    return right, 18 * len(seeds)
+
+
+def test_the_noise_rules_are_what_the_noise_figures_rest_on():
+    """At 30% noise (seeds 0-2), the robust preset gets 53 of 54 items; without counting only
+    confirming samples in cf, or without the challenger, the same teaching does far worse."""
+    seeds = range(3)
+    assert _noisy_counts({}, seeds) == (53, 54)
+    assert _noisy_counts({"cf_confirming": False}, seeds) == (30, 54)
+    assert _noisy_counts({"robust_tp": False}, seeds) == (22, 54)
+
+
+@pytest.mark.slow
+def test_the_paper_preset_fails_both_experiments_as_documented():
+    """docs/robota-experiments.md, "The paper preset": 0 of 8 sequences, 0 of 10 sentences,
+    each item taught the most trials the lessons allow (3)."""
+    for name in ("robota-sequences", "robota-sentences"):
+        base = lesson(name)
+        settings = app.settings_for(base.keys, preset="paper")
+        world = RobotaWorld(SessionStarted("p", "robota", base.seed, settings=settings))
+        effort = teach(world, base, np.random.default_rng(base.seed))
+        assert effort["max_trials_per_item"] == 3
+        right = [score(item.targets, item.delays, retrieve(world.net, trigger_units(
+            item.trigger, world.keys)), item.kind).correct for item in base.items]
+        assert sum(right) == 0, name

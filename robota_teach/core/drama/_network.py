@@ -1,6 +1,7 @@
-"""DRAMA, the dynamical recurrent associative memory of Billard (1999), reconstructed.
+"""DRAMA, the dynamical recurrent associative memory of Billard (1999).
 
-Pure numpy, no I/O, no clock, no randomness. docs/drama.md gives the equations as settled.
+Pure numpy, no I/O, no clock, no randomness. docs/drama.md gives the printed equations, how we
+read them (the ``paper`` preset) and each deviation of the reconstruction (``robust``).
 
 Public interface::
 
@@ -26,7 +27,7 @@ network moved) and an *excitation* (the tick it was last activated by the networ
 activation is ``y = decay ** age`` of the newest of the three while ``y > floor``. With the
 ``robust`` defaults only input traces and echoes take part in association, only input-traced
 units (cues) drive learned connections, and any active unit drives fixed connections (why: see
-docs/drama.md, "Cues and outputs"). With ``cues_are_inputs`` / ``inputs_associate`` off, as
+docs/drama.md, section 5). With ``cues_are_inputs`` / ``inputs_associate`` off, as
 printed, every active unit does both, with its activation.
 """
 
@@ -45,13 +46,18 @@ import numpy.typing as npt
 from robota_teach.core.drama import _io as drama_io
 from robota_teach.core.drama._learning import Slots, associate
 from robota_teach.core.drama._params import Connection, DramaParams, check_units, modality
-from robota_teach.core.drama._schedule import RowCache, Schedule, cue_schedule, fixed_schedules
+from robota_teach.core.drama._schedule import (
+    RowCache,
+    Schedule,
+    candidates,
+    cue_schedule,
+    fixed_schedules,
+    winners,
+)
 from robota_teach.core.errors import NotFoundError, ValidationError
 
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
-
-
 
 __all__ = ["Connection", "Drama", "DramaParams", "modality"]
 
@@ -265,32 +271,17 @@ class Drama:
             newest = self._newest()
         if self._fixed_out:
             assert newest is not None
-            src, tgt = _candidates(self._fixed_out, newest, now)
-            out.update(tgt if p.fixed_exempt else self._winners(src, tgt, newest))
+            src, tgt = candidates(self._fixed_out, newest, now)
+            if not p.fixed_exempt:
+                tgt = winners(self._cf, self._fixed, p, src, tgt, newest)
+            out.update(tgt)
         if recall:
             cues = self._input_tick if p.cues_are_inputs else newest
             assert cues is not None
-            src, tgt = _candidates({c: self._schedule(c) for c in cues}, cues, now)
+            src, tgt = candidates({c: self._schedule(c) for c in cues}, cues, now)
             if tgt:
-                out.update(self._winners(src, tgt, cues))
+                out.update(winners(self._cf, self._fixed, p, src, tgt, cues))
         return out
-
-    def _winners(self, src: list[int], tgt: list[int], sources: dict[int, int]) -> list[int]:
-        """Eq. 4, second condition: the targets of the candidate connections src -> tgt whose
-        cf beats max(cf from the active sources into the target) / T.
-
-        The sources are the cues (``cues_are_inputs``) or every active unit; fixed connections
-        are left out of the maximum when ``fixed_exempt``.
-        """
-        if len(sources) == 1 or not tgt:
-            return tgt
-        rows = np.fromiter(sources, dtype=np.intp, count=len(sources))
-        js, is_ = np.array(src, dtype=np.intp), np.array(tgt, dtype=np.intp)
-        column = self._cf[np.ix_(rows, is_)]
-        if self.params.fixed_exempt:
-            column = np.where(self._fixed[np.ix_(rows, is_)], 0.0, column)
-        wins = self._cf[js, is_] > column.max(axis=0) / self.params.T
-        return is_[wins].tolist()
 
     def _schedule(self, cue: int) -> Schedule:
         sched = self._sched.get(cue)
@@ -505,21 +496,6 @@ class Drama:
 
     def __deepcopy__(self, memo: dict[int, Any]) -> Drama:
         return self.copy()
-
-
-def _candidates(schedules: dict[int, Schedule], stamps: dict[int, int], now: int
-                ) -> tuple[list[int], list[int]]:
-    """The connections (sources, targets, as two lists) whose schedule fires at ``now``."""
-    src: list[int] = []
-    tgt: list[int] = []
-    for u, last in stamps.items():
-        sched = schedules.get(u)
-        if sched is not None:
-            targets = sched.fire.get(now - last)
-            if targets:
-                src.extend([u] * len(targets))
-                tgt.extend(targets)
-    return src, tgt
 
 
 def _stamp(trace: dict[int, int], units: Iterable[int], now: int) -> None:

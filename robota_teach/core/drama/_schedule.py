@@ -1,4 +1,4 @@
-"""When a source fires its targets: the first condition of eq. 4, in ticks (see docs/drama.md).
+"""When a source fires its targets: eq. 4 in ticks (see docs/drama.md).
 
 A *schedule* maps an age of the source (ticks since it fired) to the targets that fire at that
 age. Fixed connections have one from their delays; a cue's learned connections have one built
@@ -206,3 +206,38 @@ def _group(ticks: IntArray, chosen: IntArray) -> dict[int, tuple[int, ...]]:
     return {
         age: tuple(members[bounds[k]:bounds[k + 1]]) for k, age in enumerate(ages.tolist())
     }
+
+
+def candidates(schedules: dict[int, Schedule], stamps: dict[int, int], now: int
+                ) -> tuple[list[int], list[int]]:
+    """The connections (sources, targets, as two lists) whose schedule fires at ``now``."""
+    src: list[int] = []
+    tgt: list[int] = []
+    for u, last in stamps.items():
+        sched = schedules.get(u)
+        if sched is not None:
+            targets = sched.fire.get(now - last)
+            if targets:
+                src.extend([u] * len(targets))
+                tgt.extend(targets)
+    return src, tgt
+
+
+def winners(cf: FloatArray, fixed: npt.NDArray[np.bool_], params: DramaParams, src: list[int],
+            tgt: list[int], sources: dict[int, int]) -> list[int]:
+    """Eq. 4, second condition: the targets of the candidate connections src -> tgt whose cf
+    beats max(cf from the active sources into the target) / T.
+
+    The sources are the cues (``cues_are_inputs``) or every active unit; fixed connections are
+    left out of the maximum when ``fixed_exempt``.
+    """
+    if len(sources) == 1 or not tgt:
+        return tgt
+    rows = np.fromiter(sources, dtype=np.intp, count=len(sources))
+    js, is_ = np.array(src, dtype=np.intp), np.array(tgt, dtype=np.intp)
+    column = cf[np.ix_(rows, is_)]
+    if params.fixed_exempt:
+        column = np.where(fixed[np.ix_(rows, is_)], 0.0, column)
+    wins = cf[js, is_] > column.max(axis=0) / params.T
+    out: list[int] = is_[wins].tolist()
+    return out
