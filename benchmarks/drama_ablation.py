@@ -1,9 +1,11 @@
 """Ablation of the DRAMA reconstruction: which deviation from the printed equations buys what.
 
-Runs the paper's two Robota experiments and the 30% noise experiment once per configuration:
-the ``paper`` preset (equations 1-4 as printed), the paper preset with each named deviation
-switched on alone, the ``robust`` preset, and the robust preset with each deviation switched
-off alone. Prints one markdown table (the one in docs/drama.md).
+Runs the paper's two Robota experiments and the 30% noise experiment once per configuration,
+in three blocks: ``alone``, the ``paper`` preset (equations 1-4 as printed) and the paper preset
+with each named deviation switched on alone; ``without``, the ``robust`` preset and the robust
+preset with each deviation switched off alone; ``cumulative``, the paper preset with the
+deviations switched on one after the other (``PATH``) until it is the robust preset. Prints one
+markdown table (the one in docs/drama.md).
 
 - exp 1: the lesson robota-sequences (8 action sequences, each labelled by a key), taught by
   its checking teacher (at most 3 trials per sequence); success = sequences retrieved by
@@ -14,7 +16,9 @@ off alone. Prints one markdown table (the one in docs/drama.md).
   with at most 10 trials per item, seeds 0..SEEDS-1; success = items right over items taught.
 
 Sessions are built as ``session new --drama PRESET`` builds them (motors as network inputs).
-Run: ``python3 benchmarks/drama_ablation.py [SEEDS]`` (default 6 seeds, about a minute).
+Run: ``python3 benchmarks/drama_ablation.py [SEEDS] [BLOCK...]`` (default 3 seeds, every block).
+The printed network keeps every unit firing on every tick, so each row of the ``alone`` block
+takes minutes (about 40 minutes in all on a quiet 2-core machine); the rest takes a minute.
 """
 
 from __future__ import annotations
@@ -72,22 +76,32 @@ def row(preset: str, drama: dict[str, Any], seeds: int) -> dict[str, Any]:
     return {"exp1": e1, "exp2": e2, "noise": (right, total)}
 
 
-def configurations() -> list[tuple[str, str, dict[str, Any]]]:
+# The order in which the cumulative block adds the deviations to the paper preset.
+PATH = ("quiet_learning", "cues_are_inputs", "inputs_associate", "flip_ratio", "replay_episode",
+        "fire_at_delay", "relative_e", "fixed_exempt", "cue_wta", "cf_confirming", "robust_tp")
+BLOCKS = ("alone", "without", "cumulative")
+
+
+def switched(names: tuple[str, ...], on: bool) -> dict[str, Any]:
+    """Overrides that set the named deviations; the tolerance follows ``relative_e``."""
+    extra: dict[str, Any] = dict.fromkeys(names, on)
+    if "relative_e" in names:
+        extra["e"] = DramaParams.preset("robust" if on else "paper").e
+    return extra
+
+
+def configurations(blocks: tuple[str, ...] = BLOCKS) -> list[tuple[str, str, dict[str, Any]]]:
     """(label, preset, overrides) of every row, in table order."""
-    rows: list[tuple[str, str, dict[str, Any]]] = [("paper", "paper", {})]
-    robust = DramaParams.preset("robust")
-    for name in DEVIATIONS:
-        extra: dict[str, Any] = {name: True}
-        if name == "relative_e":  # the tolerance changes unit with the reading
-            extra["e"] = robust.e
-        rows.append((f"paper + {name}", "paper", extra))
-    rows.append(("robust", "robust", {}))
-    paper = DramaParams.preset("paper")
-    for name in DEVIATIONS:
-        extra = {name: False}
-        if name == "relative_e":
-            extra["e"] = paper.e
-        rows.append((f"robust - {name}", "robust", extra))
+    rows: list[tuple[str, str, dict[str, Any]]] = []
+    if "alone" in blocks:
+        rows.append(("paper", "paper", {}))
+        rows += [(f"paper + {name}", "paper", switched((name,), True)) for name in DEVIATIONS]
+    if "without" in blocks:
+        rows.append(("robust", "robust", {}))
+        rows += [(f"robust - {name}", "robust", switched((name,), False)) for name in DEVIATIONS]
+    if "cumulative" in blocks:
+        rows += [(f"paper + {' + '.join(PATH[:n])}" if n < 3 else f"paper + ... + {PATH[n - 1]}",
+                  "paper", switched(PATH[:n], True)) for n in range(1, len(PATH) + 1)]
     return rows
 
 
@@ -96,12 +110,16 @@ def cell(result: tuple[int, ...]) -> str:
 
 
 def main() -> None:
-    seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 6
+    seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
+    blocks = tuple(sys.argv[2:]) or BLOCKS
+    unknown = set(blocks) - set(BLOCKS)
+    if unknown:
+        raise SystemExit(f"unknown block(s) {', '.join(sorted(unknown))}: use {', '.join(BLOCKS)}")
     print(f"noise: {NOISE:.0%}, seeds 0..{seeds - 1}, both lessons, <= 10 trials per item\n")
     print("| configuration | exp 1 (8 sequences) | exp 2 (10 sentences) | 30% noise | noise rate |")
     print("|---|---|---|---|---|")
     started = time.perf_counter()
-    for label, preset, extra in configurations():
+    for label, preset, extra in configurations(blocks):
         result = row(preset, extra, seeds)
         right, total = result["noise"]
         print(f"| {label} | {cell(result['exp1'])} | {cell(result['exp2'])} | "

@@ -118,17 +118,27 @@ ACT_CHOICES = [DemonstratorMoved(m) for m in ("hand-left", "hand-right", "look-l
     KeyPressed(1), KeyPressed(2), TicksWaited(7), TicksWaited(40), TicksWaited(350)]
 
 
+def new_session_world(preset: str):
+    from robota_teach.app.robota import settings_for
+    from robota_teach.sim.robota.world import RobotaWorld
+
+    return RobotaWorld(SessionStarted("s", "robota", 0, settings=settings_for(8, preset=preset)))
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.lists(st.sampled_from(ACT_CHOICES), min_size=1, max_size=25),
-       st.lists(st.integers(0, 24), max_size=4))
-def test_replaying_at_any_split_continues_exactly_like_one_world(acts, splits):
+       st.lists(st.integers(0, 24), max_size=4),
+       st.sampled_from(["before presets", "robust", "paper"]))
+def test_replaying_at_any_split_continues_exactly_like_one_world(acts, splits, kind):
+    """Sessions from before presets (motors not inputs) and new ones of either preset."""
     from robota_teach.core.robota import fold as fold_module
     from robota_teach.sim.robota.world import RobotaWorld
 
-    whole = world()
+    make = world if kind == "before presets" else (lambda: new_session_world(kind))
+    whole = make()
     for act in acts:
         whole.act(act)
-    pieces = world()
+    pieces = make()
     for n, act in enumerate(acts):
         if n in splits:  # a new command: rebuild from what was stored so far
             pieces = RobotaWorld.replay(_stored(pieces.log))
