@@ -108,10 +108,20 @@ ROBOTA_UNITS = ["switch:foot_left", "switch:hand_right", "switch:mouth", "tilt:v
 
 
 @st.composite
-def robota_session(draw: st.DrawFn) -> list[StoredEvent]:
-    from robota_teach.core.robota.events import ConnectionsErased, SensorChanged, TicksWaited
+def robota_session(draw: st.DrawFn, settings: dict[str, Any] | None = None,
+                   units: list[str] = ROBOTA_UNITS, motors: tuple[str, ...] = ()
+                   ) -> list[StoredEvent]:
+    """Random detector streams of a doll: sensor rises and falls, waits, erasures, and, with
+    ``motors``, motor rises and falls (echoed as inputs when the settings say so)."""
+    from robota_teach.core.robota.events import (
+        ActuatorChanged,
+        ConnectionsErased,
+        SensorChanged,
+        TicksWaited,
+    )
 
-    events: list[tuple[Any, int]] = [(SessionStarted("s", "robota", 1, settings={"keys": 8}), 0)]
+    started = SessionStarted("s", "robota", 1, settings=settings or {"keys": 8})
+    events: list[tuple[Any, int]] = [(started, 0)]
     tick = 0
     for _ in range(draw(st.integers(1, 16))):
         tick += draw(st.integers(1, 40))
@@ -122,8 +132,13 @@ def robota_session(draw: st.DrawFn) -> list[StoredEvent]:
             wait = draw(st.integers(1, 30))
             events.append((TicksWaited(wait), tick))
             tick += wait
+        elif motors and kind <= 5:
+            motor = draw(st.sampled_from(motors))
+            events.append((ActuatorChanged(motor, 1, tick), tick))
+            events.append((ActuatorChanged(motor, 0, tick + 3), tick + 3))
+            tick += 3
         else:
-            unit = draw(st.sampled_from(ROBOTA_UNITS))
+            unit = draw(st.sampled_from(units))
             events.append((SensorChanged(unit, 1, tick), tick))
             tick += 1
             events.append((SensorChanged(unit, 0, tick), tick))

@@ -6,12 +6,10 @@ import dataclasses
 import hashlib
 import json
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 from robota_teach.app import robota as app
 from robota_teach.core.drama import DEVIATIONS
@@ -211,49 +209,17 @@ def test_knowledge_of_the_other_reading_is_refused(store, tmp_path):
 
 # ------------------------------------------------------------- fold equivalence, property
 EVENT_UNITS = ["switch:foot_left", "key:1", "key:2", "ir:chest_left", "ir:glasses_right"]
-MOTORS = ["motor:arm_left", "motor:head_right"]
-
-
-@st.composite
-def motor_session(draw: st.DrawFn, preset: str) -> list[StoredEvent]:
-    """Random detector streams of a session with motors as inputs: sensor rises and falls,
-    motor rises (echoed), waits and erasures."""
-    from robota_teach.core.robota.events import ActuatorChanged, SensorChanged
-
-    settings = app.settings_for(8, preset=preset)
-    events: list[tuple[Any, int]] = [(SessionStarted("s", "robota", 1, settings=settings), 0)]
-    tick = 0
-    for _ in range(draw(st.integers(1, 14))):
-        tick += draw(st.integers(1, 40))
-        kind = draw(st.integers(0, 9))
-        if kind == 0:
-            events.append((ConnectionsErased("switch", "key"), tick))
-        elif kind == 1:
-            wait = draw(st.integers(1, 30))
-            events.append((TicksWaited(wait), tick))
-            tick += wait
-        elif kind <= 4:
-            unit = draw(st.sampled_from(MOTORS))
-            events.append((ActuatorChanged(unit, 1, tick), tick))
-            events.append((ActuatorChanged(unit, 0, tick + 3), tick + 3))
-            tick += 3
-        else:
-            unit = draw(st.sampled_from(EVENT_UNITS))
-            events.append((SensorChanged(unit, 1, tick), tick))
-            tick += 1
-            events.append((SensorChanged(unit, 0, tick), tick))
-    return [StoredEvent(n, "s", n, e.event_type, e.schema_version, t, "", e)
-            for n, (e, t) in enumerate(events, start=1)]
+MOTORS = ("motor:arm_left", "motor:head_right")
 
 
 @pytest.mark.parametrize("preset", ["robust", "paper"])
 def test_folds_with_motor_echoes_agree_at_every_split(preset):
     from robota_teach.app.robota_memory import ADAPTER, network_of
     from robota_teach.core.projection import fold as fold_all
-    from tests.test_fold_equivalence import assert_equivalent
+    from tests.test_fold_equivalence import assert_equivalent, robota_session
 
     @settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-    @given(motor_session(preset))
+    @given(robota_session(app.settings_for(8, preset=preset), EVENT_UNITS, MOTORS))
     def check(events: list[StoredEvent]) -> None:
         assert_equivalent(ADAPTER, events)
         full = network_of(fold_all(ADAPTER, events)).matrices_bytes()

@@ -32,7 +32,7 @@ DEVIATIONS: tuple[str, ...] = (
 )
 PRESETS: tuple[str, ...] = ("paper", "robust")
 DEFAULT_PRESET = "robust"
-PAPER_E = 0.005  # absolute tolerance of the printed eq. 4 (docs/drama.md, "The paper preset")
+PAPER_E = 0.005  # absolute tolerance of the printed eq. 4 (docs/drama.md, section 4)
 PAPER_FIXED_CF = 1000.0  # predefined connections win the printed winner-take-all
 
 
@@ -75,7 +75,7 @@ class DramaParams:
     fixed_cf: confidence stored on fixed (predefined) connections. It matters only when they
        take part in the winner-take-all (``fixed_exempt`` off).
 
-    Deviations (False: as printed; True: as reconstructed; docs/drama.md section 9):
+    Deviations (False: as printed; True: as reconstructed; docs/drama.md section 5):
 
     flip_ratio: eq. 1 samples ``y_j / y_i`` (source over target), not the printed ``y_i / y_j``.
     cf_confirming: eq. 2 adds ``a`` only when the sample confirms tp, not at every association.
