@@ -154,6 +154,35 @@ def test_motor_echoes_fold_from_the_store_as_the_live_doll_had_them(sequences):
     assert folded.net.matrices_bytes() == RobotaWorld.replay(stream).matrices_bytes()
 
 
+def test_the_printed_equations_on_the_doll_a_shown_hand_starts_a_loop():
+    """Paper preset, `show hand-left` at tick 0 (ir:chest_right lit), computed by hand:
+
+    - the fixed ir -> motor connection (tp = 0.98**0 = 1, G reads y_ir(t-1) = 1) moves
+      motor:arm_right at tick 1, and the arm's detector echoes it at 1;
+    - eq. 1, first sample on motor -> ir: y_ir / y_motor = 0.98 / 1; eq. 2: cf = a = 1;
+    - eq. 4: motor -> ir fires when y_motor(t-1) = 0.98, two ticks after the motor: ir at 3,
+      the fixed connection moves the motor again at 4, ir at 6, motor at 7, ...; eq. 3: an
+      excited unit is at 1, then 0.98, then 0.9604;
+    - the arm comes down at 7 (up 6 ticks) and rises again at 10: the echo is a second
+      association at the same ratio, tp = (0.98 * 1 + 0.98) / 2 = 0.98, cf = 2.
+    """
+    world = RobotaWorld(SessionStarted("p", "robota", 0, settings=app.settings_for(
+        8, preset="paper")))
+    world.act(DemonstratorMoved("hand-left"))
+    for tick in range(1, 12):
+        world.act(TicksWaited(1))
+        net = world.net
+        assert net.clock == tick + 1
+        assert net.activation("ir:chest_right") == pytest.approx(0.98 ** (tick % 3))
+        assert net.activation("motor:arm_right") == pytest.approx(0.98 ** ((tick - 1) % 3))
+        learned = [(c.src, c.dst, c.tp, c.cf) for c in net.connections() if not c.fixed]
+        assert learned == [("motor:arm_right", "ir:chest_right", pytest.approx(0.98),
+                            1.0 if tick < 10 else 2.0)]
+    arm = [(e.tick, e.event.value) for e in world.log
+           if getattr(e.event, "unit", None) == "motor:arm_right"]
+    assert arm == [(1, 1), (7, 0), (10, 1)]
+
+
 @pytest.mark.parametrize("preset", ["paper", "robust"])
 def test_same_seed_same_bytes_with_either_preset(store, tmp_path, preset):
     other = type(store).open(str(tmp_path / "other.db"))
