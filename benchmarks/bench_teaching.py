@@ -13,9 +13,11 @@ Processes are started alternately with their baseline (so both see the same mach
 with bytecode caching on (as in an installed package) after one warm-up run; the figures are
 medians of wall-clock time, with CPU time (user + system) beside them.
 
-Each step is one append, committed with SQLite's ``synchronous = FULL``: its wall-clock time
-includes the disk's fsync, which on a busy shared disk is most of it. The CPU time beside it
-is the step's own cost; ``--dir /dev/shm`` measures the step without the disk.
+Each step is one append. Part 1 runs twice: committed with SQLite's default
+``synchronous = FULL``, whose wall-clock time includes the disk's fsync (on a busy shared disk
+most of it), and with ``ROBOTA_TEACH_SQLITE_SYNC=normal``, which leaves the flush to the
+operating system (an acknowledged act still survives a killed process). The CPU time beside
+each is the step's own cost; ``--dir /dev/shm`` measures the step without the disk.
 
 Usage: ``python benchmarks/bench_teaching.py [--steps 200] [--runs 15] [--dir DIR]``
 """
@@ -57,11 +59,13 @@ def build(store: EventStore, name: str, events: int) -> None:
     create_session(store, started, teaching.new_events, teaching.sim.to_state)
 
 
-def in_process(tmp: Path, steps: int) -> None:
+def in_process(tmp: Path, steps: int, sync: str) -> None:
     """One mould step of a live session with 100 and with 10,000 events before it, the two
     sessions taking turns step by step (so both see the same machine load)."""
     sizes = (100, 10_000)
-    with open_store(str(tmp / "steps.db")) as store:
+    os.environ["ROBOTA_TEACH_SQLITE_SYNC"] = sync
+    print(f"SQLite synchronous = {sync.upper()}:")
+    with open_store(str(tmp / f"steps-{sync}.db")) as store:
         sessions = {}
         for events in sizes:
             build(store, f"s{events}", events)
@@ -77,11 +81,11 @@ def in_process(tmp: Path, steps: int) -> None:
                     cpus[events].append(time.process_time() - cpu)
     medians = {n: (statistics.median(walls[n]), statistics.median(cpus[n])) for n in sizes}
     for events, (wall, cpu) in medians.items():
-        print(f"in process, one mould step after {events:>6} events: {wall * 1e3:.3f} ms "
+        print(f"  in process, one mould step after {events:>6} events: {wall * 1e3:.3f} ms "
               f"(CPU {cpu * 1e3:.3f} ms; medians of {steps})")
     (small, small_cpu), (large, large_cpu) = medians[100], medians[10_000]
     ratio = large / small
-    print(f"  ratio 10,000 / 100: {ratio:.2f} ({verdict(ratio <= 1.2)} <= 1.2; CPU "
+    print(f"    ratio 10,000 / 100: {ratio:.2f} ({verdict(ratio <= 1.2)} <= 1.2; CPU "
           f"{large_cpu / small_cpu:.2f}); median at 10,000: {large * 1e3:.3f} ms "
           f"({verdict(large <= 2e-3)} <= 2 ms; CPU {large_cpu * 1e3:.3f} ms)")
 
@@ -139,7 +143,9 @@ def main() -> None:
                              "a tmpfs such as /dev/shm takes the disk's fsync out of the step.")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(dir=args.dir) as tmp:
-        in_process(Path(tmp), args.steps)
+        for sync in ("full", "normal"):
+            in_process(Path(tmp), args.steps, sync)
+        os.environ.pop("ROBOTA_TEACH_SQLITE_SYNC")  # the processes run with the default
         whole_process(Path(tmp), args.runs)
 
 

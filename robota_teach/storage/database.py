@@ -8,7 +8,9 @@ byte-for-byte untouched. Only then is WAL mode switched on and the schema upgrad
 from __future__ import annotations
 
 import contextlib
+import os
 from collections.abc import Iterator
+from functools import partial
 from pathlib import Path
 
 from sqlalchemy import Connection, Engine, create_engine, event, text
@@ -25,6 +27,8 @@ __all__ = ["DatabaseError", "damaged_message", "describe", "first_line", "mask_c
 SQLITE_MAGIC = b"SQLite format 3\x00"
 BUSY_TIMEOUT_MS = 30_000
 PG_APPEND_LOCK_KEY = 0x726F626F  # any fixed 64-bit key, shared by every writer of the database
+SYNC_SETTING = "ROBOTA_TEACH_SQLITE_SYNC"
+SYNC_MODES = ("full", "normal")
 
 
 class DatabaseError(RobotaTeachError):
@@ -105,21 +109,36 @@ def _inspect_sqlite_file(path: Path, create: bool) -> None:
         raise DatabaseError(f"{path} is not a robota-teach database (not an SQLite file)")
 
 
+def sqlite_sync_mode() -> str:
+    """SQLite's ``synchronous`` setting, from ``ROBOTA_TEACH_SQLITE_SYNC`` (default ``full``).
+
+    ``full`` syncs the write-ahead log to the disk at every commit: an acknowledged event
+    survives a power cut. ``normal`` leaves that to the operating system: an acknowledged event
+    still survives the process being killed, but the last few may be lost in a power cut or an
+    operating-system crash (the database itself stays sound). It spares each teaching act the
+    disk's flush, which on a slow or busy disk is most of the act's time.
+    """
+    mode = os.environ.get(SYNC_SETTING, "full").strip().lower() or "full"
+    if mode not in SYNC_MODES:
+        raise DatabaseError(f"unknown {SYNC_SETTING} {mode!r}: valid values are full, normal")
+    return mode
+
+
 def _create_engine(url: str) -> Engine:
     if url.startswith("sqlite"):
         engine = create_engine(url, connect_args={"timeout": BUSY_TIMEOUT_MS / 1000})
-        event.listen(engine, "connect", _sqlite_on_connect)
+        event.listen(engine, "connect", partial(_sqlite_on_connect, sqlite_sync_mode()))
         event.listen(engine, "begin", _sqlite_on_begin)
         return engine
     return create_engine(url, pool_pre_ping=True)
 
 
-def _sqlite_on_connect(dbapi_connection: object, _record: object) -> None:
+def _sqlite_on_connect(sync: str, dbapi_connection: object, _record: object) -> None:
     # Let SQLAlchemy's "begin" event issue BEGIN itself, so writers can take the lock up front.
     dbapi_connection.isolation_level = None  # type: ignore[attr-defined]
     cursor = dbapi_connection.cursor()  # type: ignore[attr-defined]
     cursor.execute(f"PRAGMA busy_timeout = {BUSY_TIMEOUT_MS}")
-    cursor.execute("PRAGMA synchronous = FULL")
+    cursor.execute(f"PRAGMA synchronous = {sync.upper()}")
     cursor.close()
 
 
