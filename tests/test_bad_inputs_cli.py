@@ -320,3 +320,12 @@ def test_a_sqlite_database_is_never_written_by_read_commands(cli_db: Path) -> No
     with sqlite3.connect(cli_db) as conn:
         assert conn.execute("PRAGMA integrity_check").fetchone() == ("ok",)
     conn.close()
+
+
+def test_a_password_that_is_also_a_word_of_the_url_masks_only_itself() -> None:
+    from robota_teach.storage.messages import mask_credentials
+
+    target = "postgresql+psycopg://admin:postgres@db.lab:5432/lab"
+    assert mask_credentials(f"Database {target} is ready", target) == (
+        "Database postgresql+psycopg://admin:***@db.lab:5432/lab is ready")
+    assert mask_credentials("password 'postgres' refused", target) == "password '***' refused"

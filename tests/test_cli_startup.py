@@ -123,3 +123,35 @@ def test_the_fast_conversion_of_a_path_gives_what_typer_gives(tmp_path: Path) ->
 def test_the_fast_conversion_agrees_on_any_numeral(text: str, kind: type) -> None:
     full, quick = conversions(kind, {"min": 0}, text)
     assert repr(quick) == repr(full) and type(quick) is type(full)
+
+
+def subcommands_in_a_fresh_process(name: str) -> list[str]:
+    """What ``robota-teach NAME`` offers when it is the only command a process builds."""
+    code = ("import typer\nfrom robota_teach.cli.main import app\n"
+            "group = typer.main.get_command(app)\n"
+            "from typer._click import Context\nctx = Context(group)\n"
+            f"command = group.get_command(ctx, {name!r})\n"
+            "subs = getattr(command, 'list_commands', None)\n"
+            "print(' '.join(sorted(subs(ctx))) if subs else '-')\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    return done.stdout.split()
+
+
+def test_every_group_offers_its_subcommands_when_built_alone() -> None:
+    """A group built lazily in a fresh process (as a user's command is) has every subcommand
+    that it has once every module is loaded: none is registered by another command's module."""
+    import typer
+    from typer._click import Context
+
+    from robota_teach.cli.main import app
+
+    group = typer.main.get_command(app)
+    ctx = Context(group)
+    for name in COMMANDS:
+        group.get_command(ctx, name)  # loads every module
+    groups = {name: getattr(group.get_command(ctx, name), "list_commands", None)
+              for name in COMMANDS}
+    for name, subs in groups.items():
+        if subs is not None:
+            assert subcommands_in_a_fresh_process(name) == sorted(subs(ctx)), name

@@ -74,7 +74,7 @@ _TABLE = (
     ("episodes", "episodes_cmds",
      "List a teaching session's episodes, and drop or restore them by number."),
     ("memory", "memory_cmds", "Show, query, diff, export, import and classify kNN memory tables."),
-    ("sessions", "store_cmds",
+    ("sessions", "teach_cmds",
      "Create, list and show teaching sessions and recorded runs (`sessions` is the same group)."),
     ("events", "store_cmds", "Read the event log."),
 )

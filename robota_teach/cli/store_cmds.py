@@ -28,13 +28,9 @@ events_app = new_typer("Read the event log.")
 
 
 def register(app: typer.Typer) -> None:
-    from robota_teach.cli.teach_cmds import session_app
-
     app.command("init")(init)
     app.command("export")(export)
     app.command("import")(import_)
-    # `sessions` is the same group as `session` (new, list, show), kept as an alias.
-    app.add_typer(session_app, name="sessions", hidden=True)
     app.add_typer(events_app, name="events")
 
 

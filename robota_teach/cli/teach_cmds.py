@@ -32,6 +32,8 @@ def register(app: typer.Typer) -> None:
     session_app.command("list")(sessions_list)
     session_app.command("show")(sessions_show)
     app.add_typer(session_app, name="session")
+    # `sessions` is the same group (new, list, show), kept as an alias.
+    app.add_typer(session_app, name="sessions", hidden=True)
     app.add_typer(lesson_app, name="lesson")
     app.command("run")(run)
     app.command("evaluate")(evaluate)

@@ -21,11 +21,13 @@ def password_of(target: str | None) -> str | None:
 
 def mask_credentials(text: str, target: str | None = None) -> str:
     """``text`` with the password of ``target`` and of any URL in it replaced by ``***``."""
+    text = _URL_CREDENTIALS.sub(r"\1:***@", text)
     password = password_of(target)
     if password:
         for form in {password, quote(password, safe=""), quote_plus(password)}:
-            text = text.replace(form, "***")
-    return _URL_CREDENTIALS.sub(r"\1:***@", text)
+            # the password as a whole token: "postgres" as a password leaves "postgresql" be
+            text = re.sub(rf"(?<![A-Za-z0-9]){re.escape(form)}(?![A-Za-z0-9])", "***", text)
+    return text
 
 
 DAMAGE_SIGNS = ("malformed", "not a database", "disk image", "file is encrypted")
