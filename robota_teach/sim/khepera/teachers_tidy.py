@@ -151,8 +151,11 @@ def object_spot(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float
 def place_object(ops: TeachingOps, obj: Any, spot: tuple[float, float],
                  rng: np.random.Generator) -> None:
     """Scaffold: the canister on the floor at ``spot`` (moving the robot off it if need be)."""
-    pose = ops.sim.pose
-    if math.hypot(spot[0] - pose.x, spot[1] - pose.y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS + 0.5:
+    for _ in range(100):
+        pose = ops.sim.pose
+        if math.hypot(spot[0] - pose.x, spot[1] - pose.y) >= \
+                B.ROBOT_RADIUS + B.OBJECT_RADIUS + 0.5:
+            break
         move_robot(ops, *random_pose(ops.sim, rng, 2.0))
     ops.scaffold("object_placed", id=obj.id, material=obj.material, x=spot[0], y=spot[1])
 
