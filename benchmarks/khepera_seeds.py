@@ -7,7 +7,7 @@ lesson (rows: teaching seeds, columns: evaluation seeds, cells: success rate) wi
 and the threshold it must meet, then the teaching budget in the paper's terms.
 
 Run: python3 benchmarks/khepera_seeds.py [--teach-seeds 0-9] [--eval-seeds 100-102]
-     [--trials 50] [--jobs 2] [--lessons tidy-up,tidy-up-copper]
+     [--trials 50] [--jobs 2] [--lessons tidy-up,tidy-up-copper] [--continuous]
 It is CPU-heavy (the full table takes about an hour on 2 cores): use ``nice``.
 """
 
@@ -37,7 +37,7 @@ def seeds(text: str) -> list[int]:
 
 
 def measure(lesson: str, teach_seed: int, eval_seeds: list[int], trials: int, jobs: int,
-            folder: Path) -> dict[str, object]:
+            folder: Path, continuous: bool = False) -> dict[str, object]:
     with EventStore.open(str(folder / f"{lesson}-{teach_seed}.db")) as store:
         report = khepera.run_lesson(store, LESSON_DIR / f"khepera-{lesson}.toml", None,
                                     teach_seed)
@@ -46,11 +46,20 @@ def measure(lesson: str, teach_seed: int, eval_seeds: list[int], trials: int, jo
         if lesson == "tidy-up-copper":
             cells["tidy-up-copper/tidy-up"] = {}
         for es in eval_seeds:
-            cells[lesson][es] = khepera.evaluate(store, session, None, trials, es, jobs=jobs)
+            cells[lesson][es] = khepera.evaluate(store, session, None, trials, es, jobs=jobs,
+                                                 continuous=continuous)
             if lesson == "tidy-up-copper":
                 cells["tidy-up-copper/tidy-up"][es] = khepera.evaluate(
-                    store, session, None, trials, es, criterion="tidy-up", jobs=jobs)
+                    store, session, None, trials, es, criterion="tidy-up", jobs=jobs,
+                    continuous=continuous)
     return {"budget": report["budget_summary"], "cells": cells}
+
+
+def row(cells: dict[int, dict[str, object]]) -> str:
+    """One teaching seed's cells as they come: rate, bumps and capped share per seed."""
+    return ", ".join(f"{c['success_rate']:.0%} ({c['collisions']} bumps, "
+                     f"{float(c['capped_share']):.1%} capped)"  # type: ignore[arg-type]
+                     for c in cells.values())
 
 
 def table(name: str, rows: dict[int, dict[int, dict[str, object]]], eval_seeds: list[int]
@@ -81,6 +90,8 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=50)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--lessons", default=",".join(LESSONS))
+    parser.add_argument("--continuous", action="store_true",
+                        help="evaluate in continuous mode (run and evaluate --continuous)")
     args = parser.parse_args()
     teach_seeds, eval_seeds = seeds(args.teach_seeds), seeds(args.eval_seeds)
     results: dict[str, dict[int, dict[int, dict[str, object]]]] = {}
@@ -89,12 +100,12 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for lesson in args.lessons.split(","):
             for ts in teach_seeds:
-                out = measure(lesson, ts, eval_seeds, args.trials, args.jobs, Path(tmp))
+                out = measure(lesson, ts, eval_seeds, args.trials, args.jobs, Path(tmp),
+                              args.continuous)
                 budgets.setdefault(lesson, {})[ts] = out["budget"]  # type: ignore[assignment]
                 for name, cells in out["cells"].items():  # type: ignore[attr-defined]
                     results.setdefault(name, {})[ts] = cells
-                    rates = ", ".join(f"{c['success_rate']:.0%}" for c in cells.values())
-                    print(f"{name} teaching seed {ts}: {rates} "
+                    print(f"{name} teaching seed {ts}: {row(cells)} "
                           f"({time.perf_counter() - start:.0f} s)", flush=True)
     for name, rows in results.items():
         print("\n".join(table(name, rows, eval_seeds)))

@@ -122,10 +122,16 @@ def test_lesson_run_prints_the_teaching_effort(db_path: Path, tmp_path: Path) ->
                       'level = "task"\nteacher = "avoid-obstacles"\nepisodes = 3\n',
                       encoding="utf-8")
     out = ok(db_path, "lesson", "run", str(lesson))
-    assert "Avoid" in out and "moulding_steps" in out
+    assert "teaching budget" in out and "episodes per scaffold" in out and "Avoid" in out
+    before = counts(db_path)
+    refused = fails(db_path, "lesson", "run", str(lesson))
+    assert refused.startswith("Error: session 'short' already has lesson 'short' (taught with "
+                              "seed 5); nothing was changed")
+    assert counts(db_path) == before
     report = json.loads(ok(db_path, "lesson", "run", str(lesson), "--session", "again",
                            "--json"))
     assert report["effort"]["Avoid"]["episodes"] == 3 and report["robot"] == "khepera"
+    assert report["budget"]["Avoid"]["episodes"] == 3 and report["budget_summary"]["steps"] == 1
     listed = json.loads(ok(db_path, "lesson", "list", "--json"))
     assert {"scared-of-light", "tidy-up"} <= {x["name"] for x in listed if x["robot"] ==
                                                "khepera"}

@@ -34,7 +34,7 @@ def teach_avoid(store: EventStore, session: str, good: bool) -> None:
         khepera.scaffold(store, session, "robot-move", {"x": x, "y": y, "heading": heading})
         khepera.learn_start(store, session, "task", "Avoid", k=1)
         for _ in range(40 if (x, y, heading) in NEAR else 0):
-            sim = khepera.open_session(store, session).sim
+            sim = khepera.open_live(store, session).sim
             way = clearance(sim.spec, sim.pose)
             if (good and way > 8.0) or (not good and way <= 0.0):
                 break

@@ -8,6 +8,7 @@ place, so repeated runs leave a database that passes ``check``.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -87,6 +88,10 @@ def write_report(store: EventStore, results: list[ExperimentResult], out: Path
     return write_reports(store, [r.session for r in results], out, evaluations=evaluations)
 
 
+DEMO_JOBS = max(1, min(4, os.cpu_count() or 1))
+"""Trials run in parallel (the figures are the same however many)."""
+
+
 def session_name(experiment: Experiment) -> str:
     return f"demo-{experiment.lesson}"
 
@@ -113,7 +118,8 @@ def run_experiment(store: EventStore, experiment: Experiment,
         module.run_lesson(store, header.path, name, None, progress=_within(progress, experiment))
     effort = teaching_effort(store, name, header.robot)
     if header.robot == "khepera":
-        evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed)
+        evaluation = module.evaluate(store, name, None, experiment.trials, experiment.seed,
+                                     jobs=DEMO_JOBS)
         run = module.run(store, name, None, None, experiment.seed, None, None)
     elif header.robot == "wheeled":
         evaluation = module.evaluate(store, name)
@@ -161,7 +167,7 @@ def _exists(store: EventStore, name: str) -> bool:
 NEXT_COMMANDS = (
     "robota-teach sessions list",
     "robota-teach memory show demo-tidy-up FindObject",
-    "robota-teach memory query demo-scared-of-light AvoidObstacles --state "
+    "robota-teach memory query demo-scared-of-light AvoidAhead --state "
     "'repulsive_force=800,repulsive_angle=0'",
     "robota-teach memory diff demo-tidy-up demo-tidy-up-copper TidyUp",
     "robota-teach run demo-tidy-up --plot path.png",

@@ -91,16 +91,7 @@ def judging(info: SessionInfo, h: Hierarchy, label: str, criterion: str | None,
             steps: int | None, continuous: bool, world: str | None = None) -> Judging:
     """The criterion, budget and world template for ``label`` (see the module docstring)."""
     ev = info.settings.get("evaluation") or {}
-    lesson_label = ev.get("competence") or h.top
-    from_lesson = criterion is None and ev.get("criterion") and label == lesson_label
-    if criterion is not None:
-        choice = parse_criterion(criterion)
-    elif from_lesson:
-        choice = parse_criterion(str(ev["criterion"]))
-    elif h.level_of(label) == "task":
-        choice = parse_criterion(DEFAULT_TASK_CRITERION)
-    else:
-        choice = parse_criterion("no-collision")
+    choice, from_lesson = choose_criterion(ev, h, label, criterion)
     name = choice.criterion.name
     if steps is None:
         steps = int(ev["steps"]) if from_lesson and ev.get("steps") else \
@@ -116,6 +107,19 @@ def judging(info: SessionInfo, h: Hierarchy, label: str, criterion: str | None,
     if name == "tidy-up":
         template = with_plastic_only(template)
     return Judging(choice, steps, template, dict(RANDOM_OPTIONS.get(name, {})))
+
+
+def choose_criterion(ev: dict[str, Any], h: Hierarchy, label: str, criterion: str | None
+                     ) -> tuple[CriterionChoice, bool]:
+    """The criterion asked for, else the lesson's (``ev``) for the competence it evaluates,
+    else by level; and whether it is the lesson's."""
+    if criterion is not None:
+        return parse_criterion(criterion), False
+    if ev.get("criterion") and label == (ev.get("competence") or h.top):
+        return parse_criterion(str(ev["criterion"])), True
+    if h.level_of(label) == "task":
+        return parse_criterion(DEFAULT_TASK_CRITERION), False
+    return parse_criterion("no-collision"), False
 
 
 TrialKeeperFn = Callable[[KeptTrial], None]

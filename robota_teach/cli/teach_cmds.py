@@ -283,7 +283,11 @@ def render_result(result: dict[str, Any], as_json: bool) -> None:
 
 @contextmanager
 def progress_bar(label: str) -> Iterator[ProgressFn]:
-    """A live progress display on stderr; the callback takes (stage, done, total)."""
+    """A live progress display on stderr when it is a terminal; the callback takes (stage,
+    done, total). Elsewhere nothing is drawn (so an error stays one line)."""
+    if not err_console.is_terminal:
+        yield lambda stage, done, total: None
+        return
     with Progress(
         TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
         console=err_console, transient=True,
