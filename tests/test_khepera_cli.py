@@ -9,7 +9,7 @@ import pytest
 
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import cli, sha256
 from tests.png_checks import assert_png_drawing
 
 
@@ -123,11 +123,11 @@ def test_lesson_run_prints_the_teaching_effort(db_path: Path, tmp_path: Path) ->
                       encoding="utf-8")
     out = ok(db_path, "lesson", "run", str(lesson))
     assert "teaching budget" in out and "episodes per scaffold" in out and "Avoid" in out
-    before = counts(db_path)
+    before = sha256(db_path)
     refused = fails(db_path, "lesson", "run", str(lesson))
     assert refused.startswith("Error: session 'short' already has lesson 'short' (taught with "
                               "seed 5); nothing was changed")
-    assert counts(db_path) == before
+    assert len(refused.splitlines()) == 1 and sha256(db_path) == before  # byte for byte
     report = json.loads(ok(db_path, "lesson", "run", str(lesson), "--session", "again",
                            "--json"))
     assert report["effort"]["Avoid"]["episodes"] == 3 and report["robot"] == "khepera"

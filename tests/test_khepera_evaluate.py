@@ -3,9 +3,11 @@ serial ones, continuous execution, limits, and lessons taught once."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -13,9 +15,10 @@ from robota_teach.app import khepera
 from robota_teach.app.khepera_trials import CONTINUOUS_STEP_FACTOR
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.limits import MAX_TRIALS
+from robota_teach.sim.khepera import load_world
 from robota_teach.sim.khepera.teachers_light import clearance
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import cli, sha256
 
 # Poses in obstacle-room (80 x 60, boxes at (10,10), (60,8), (15,40), (55,40), (36,48)) close to
 # a wall or a box and facing it, where an obstacle-avoidance task has something to do.
@@ -25,22 +28,31 @@ NEAR = [(75.0, 30.0, 0.0), (5.0, 30.0, math.pi), (40.0, 5.0, -math.pi / 2),
 OPEN = [(40.0, 30.0, 0.0), (40.0, 25.0, 1.5), (30.0, 30.0, -2.0)]
 
 
-def teach_avoid(store: EventStore, session: str, good: bool) -> None:
-    """By hand, as a user would: put the robot near something, then (good) turn it until its
-    way is clear or (bad) drive it on until it touches, and mark the goal; a few goals in
-    open floor."""
-    khepera.new_session(store, session, 4, "obstacle-room")
+def teach_avoid(db: Path, session: str, good: bool) -> None:
+    """By hand through the CLI, as a user would: put the robot near something, then (good)
+    turn it until its way is clear or (bad) drive it on until it touches, and mark the goal; a
+    few goals in open floor. The teacher judges the way ahead from the pose each act prints."""
+    spec = load_world("obstacle-room")
+    shell(db, "session", "new", session, "--robot", "khepera", "--world", "obstacle-room",
+          "--seed", "4")
     for x, y, heading in NEAR + OPEN:
-        khepera.scaffold(store, session, "robot-move", {"x": x, "y": y, "heading": heading})
-        khepera.learn_start(store, session, "task", "Avoid", k=1)
+        pose = shell(db, "scaffold", session, "robot-move", "--x", str(x), "--y", str(y),
+                     "--heading-deg", repr(math.degrees(heading)), "--json")["pose"]
+        shell(db, "learn", session, "start", "--level", "task", "--label", "Avoid", "--k", "1")
         for _ in range(40 if (x, y, heading) in NEAR else 0):
-            sim = khepera.open_live(store, session).sim
-            way = clearance(sim.spec, sim.pose)
+            way = clearance(spec, SimpleNamespace(**pose))
             if (good and way > 8.0) or (not good and way <= 0.0):
                 break
-            khepera.mould(store, session, "turn_left" if good else "forward")
-        khepera.goal(store, session)
-        khepera.learn_stop(store, session)
+            pose = shell(db, "mould", session, "turn_left" if good else "forward",
+                         "--json")["pose"]
+        shell(db, "goal", session)
+        shell(db, "learn", session, "stop")
+
+
+def shell(db: Path, *args: str) -> dict:
+    result = cli(db, *args)
+    assert result.exit_code == 0, result.stderr
+    return json.loads(result.stdout) if "--json" in args else {}
 
 
 CRAMPED = """name = "cramped"
@@ -63,32 +75,43 @@ def hand_taught(tmp_path_factory: pytest.TempPathFactory):
     folder = tmp_path_factory.mktemp("hand")
     (folder / "cramped.toml").write_text(CRAMPED, encoding="utf-8")
     db = folder / "hand.db"
-    with EventStore.open(str(db)) as store:
-        teach_avoid(store, "good", good=True)
-        teach_avoid(store, "bad", good=False)
+    teach_avoid(db, "good", good=True)
+    teach_avoid(db, "bad", good=False)
     return db
+
+
+def evaluated(db: Path, session: str, *options: str) -> dict:
+    """``evaluate SESSION Avoid --trials 20 --seed 3 OPTIONS --json`` from the shell."""
+    return shell(db, "evaluate", session, "Avoid", "--trials", "20", "--seed", "3", *options,
+                 "--json")
 
 
 def test_a_hand_taught_task_is_judged_by_its_goal_and_collisions(hand_taught: Path) -> None:
     cramped = str(hand_taught.parent / "cramped.toml")  # nearly every start faces something
-    with EventStore.open(str(hand_taught)) as store:
-        good = khepera.evaluate(store, "good", "Avoid", 20, 3, world=cramped)
-        bad = khepera.evaluate(store, "bad", "Avoid", 20, 3, world=cramped)
+    good = evaluated(hand_taught, "good", "--world", cramped)
+    bad = evaluated(hand_taught, "bad", "--world", cramped)
     assert good["criterion"] == bad["criterion"] == "goal-without-collision"
     assert good["success_rate"] >= 0.9 and good["collisions"] == 0, good["failures"]
     assert bad["success_rate"] <= 0.5, bad
     assert all("collision" in f["reason"] for f in bad["failures"])
+    asked = evaluated(hand_taught, "good", "--world", cramped, "--criterion",
+                      "goal-without-collision")
+    assert asked == good
     names = [c["name"] for c in good["criteria"]]
     assert names == ["scared-of-light", "tidy-up", "tidy-up-copper", "goal-without-collision",
                      "no-collision"]
 
 
 def test_another_criterion_can_be_asked_for(hand_taught: Path) -> None:
-    with EventStore.open(str(hand_taught)) as store:
-        result = khepera.evaluate(store, "good", "Avoid", 5, 3, criterion="no-collision:50")
-        assert result["criterion"] == "no-collision:50" and result["steps"] == 50
-        with pytest.raises(ValidationError, match="unknown criterion 'tidy'"):
-            khepera.evaluate(store, "good", "Avoid", 5, 3, criterion="tidy")
+    result = evaluated(hand_taught, "good", "--criterion", "no-collision:50")
+    assert result["criterion"] == "no-collision:50" and result["steps"] == 50
+    before = sha256(hand_taught)
+    refused = cli(hand_taught, "evaluate", "good", "Avoid", "--criterion", "tidy")
+    assert refused.exit_code == 1 and refused.stderr.startswith("Error: unknown criterion 'tidy'")
+    assert sha256(hand_taught) == before
+    with EventStore.open(str(hand_taught)) as store, \
+            pytest.raises(ValidationError, match="unknown criterion 'tidy'"):
+        khepera.evaluate(store, "good", "Avoid", 5, 3, criterion="tidy")
 
 
 def test_parallel_trials_give_byte_identical_results(hand_taught: Path) -> None:
@@ -103,6 +126,21 @@ def test_progress_is_reported_trial_by_trial_in_order(hand_taught: Path) -> None
     with EventStore.open(str(hand_taught)) as store:
         khepera.evaluate(store, "good", "Avoid", 4, 1, progress=lambda d, t: seen.append((d, t)))
     assert seen == [(1, 4), (2, 4), (3, 4), (4, 4)]
+
+
+def test_evaluate_draws_a_progress_bar_of_the_trials_on_a_terminal(
+        hand_taught: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from rich.console import Console
+
+    from robota_teach.cli import teach_cmds
+
+    screen = io.StringIO()
+    monkeypatch.setattr(teach_cmds, "err_console",
+                        Console(file=screen, force_terminal=True, width=100))
+    result = shell(hand_taught, "evaluate", "good", "Avoid", "--trials", "3", "--json")
+    assert result["trials"] == 3
+    drawn = screen.getvalue()
+    assert "evaluating good: trials" in drawn and "3/3" in drawn
 
 
 def test_continuous_mode_gets_three_times_the_steps_and_says_so(hand_taught: Path) -> None:
