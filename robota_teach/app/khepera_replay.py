@@ -8,6 +8,7 @@ executed primitives and ticks are what the fresh simulator produces for them.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import Any
 
 from robota_teach.app.khepera_world import TeachingSession
@@ -28,6 +29,7 @@ Progress = Callable[[str, int, int], None]
 Observer = Callable[[StoredEvent, Callable[[], dict[str, Any]]], None]
 PASSIVE = (MemoryTableImported, *BOOKKEEPING)
 """Events that are not teaching commands: a session of only these has nothing to re-execute."""
+POSED = (PrimitiveMoulded, NegativeExampleMarked, GoalMarked, CompetenceExecuted)
 
 
 def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None,
@@ -47,13 +49,22 @@ def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None,
             session.refold(stored[:n])
         else:
             _reissue(session, item)
-        produced = session.new_events[before:]
+        produced = _as_recorded(session.new_events[before:], item)
         regenerated.extend(produced if produced else [NewEvent(item.event, item.tick)])
         if observe is not None:
             observe(item, session.sim.to_state)
         if progress is not None and n % 200 == 0:
             progress("replaying", n, len(stored))
     return regenerated
+
+
+def _as_recorded(produced: list[NewEvent], item: StoredEvent) -> list[NewEvent]:
+    """A teaching step stored before poses were recorded regenerates without its pose, so old
+    sessions still replay to themselves byte for byte."""
+    if not isinstance(item.event, POSED) or item.event.pose is not None:
+        return produced
+    return [NewEvent(replace(e.event, pose=None), e.tick) if isinstance(e.event, POSED) else e
+            for e in produced]
 
 
 def _reissue(session: TeachingSession, item: StoredEvent) -> None:

@@ -24,6 +24,7 @@ from robota_teach.core.khepera.events import (
     LearningStopped,
     MemoryKSet,
     NegativeExampleMarked,
+    PoseTuple,
     PrimitiveMoulded,
     ScaffoldChanged,
 )
@@ -73,6 +74,11 @@ class World:
 
     def state_vector(self) -> tuple[float, ...]:
         return self.state
+
+    def pose(self) -> PoseTuple:
+        """Where the robot is (ground truth, recorded for analysis; never learned from)."""
+        p = self.sim.pose
+        return (float(p.x), float(p.y), float(p.heading))
 
     def step(self, primitive: str, continuous: bool = False) -> tuple[Any, dict[str, Any]]:
         state, info = self.sim.step(primitive, continuous=continuous)
@@ -125,10 +131,12 @@ def replay_world(world: World, session: str, items: Iterable[StoredEvent]) -> No
         ev = item.event
         if isinstance(ev, PrimitiveMoulded | NegativeExampleMarked | CompetenceExecuted):
             _check_state(session, item, ev.state, world.state)
+            _check_pose(session, item, ev.pose, world.pose())
             for primitive in ev.executed:
                 world.step(primitive, continuous=ev.continuous)
         elif isinstance(ev, GoalMarked):
             _check_state(session, item, ev.state, world.state)
+            _check_pose(session, item, ev.pose, world.pose())
         elif isinstance(ev, ScaffoldChanged):
             world.scaffold(ev.change, dict(ev.details))
 
@@ -139,6 +147,16 @@ def _check_state(session: str, item: StoredEvent, stored: tuple[float, ...],
         raise ReplayDivergedError(
             f"replay of session {session!r} diverged at version {item.version} "
             f"({item.event_type}): stored state {list(stored)} != regenerated "
+            f"{list(regenerated)}"
+        )
+
+
+def _check_pose(session: str, item: StoredEvent, stored: PoseTuple | None,
+                regenerated: PoseTuple) -> None:
+    if stored is not None and tuple(stored) != regenerated:
+        raise ReplayDivergedError(
+            f"replay of session {session!r} diverged at version {item.version} "
+            f"({item.event_type}): stored pose {list(stored)} != regenerated "
             f"{list(regenerated)}"
         )
 
@@ -280,33 +298,33 @@ class TeachingSession:
             return
         if action == self.hierarchy.active:
             raise ValidationError(f"{action!r} is being learned; it cannot be its own action")
-        state = self.world.state
+        state, pose = self.world.state, self.world.pose()
         self.check_action(action)
         self.hierarchy.apply(PrimitiveMoulded(action, continuous, state, ()))  # validate first
         executed, _, _ = self._run_action(action, continuous)
-        event = PrimitiveMoulded(action, continuous, state, executed)
+        event = PrimitiveMoulded(action, continuous, state, executed, pose)
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 
     def execute(self, action: str, continuous: bool = False, watch: StepWatcher | None = None,
                 stop_after: int | None = None) -> CompetenceExecuted:
         """Intermediate mode: run ``action`` to put the robot in place (see ``_run_action``)."""
-        state = self.world.state
+        state, pose = self.world.state, self.world.pose()
         executed, capped, stopped = self._run_action(action, continuous, watch, stop_after)
-        event = CompetenceExecuted(action, continuous, state, executed, capped, stopped)
+        event = CompetenceExecuted(action, continuous, state, executed, capped, stopped, pose)
         self.record(event)
         return event
 
     def goal(self) -> None:
-        self.record(GoalMarked(self.world.state))
+        self.record(GoalMarked(self.world.state, self.world.pose()))
 
     def negative(self, rejected: str, action: str, continuous: bool = False) -> None:
         """In the current state ``rejected`` is wrong: record ``action`` and carry it out."""
-        state = self.world.state
+        state, pose = self.world.state, self.world.pose()
         if rejected != GOAL_LABEL:
             self.check_action(rejected)
         self.hierarchy.apply(NegativeExampleMarked(state, rejected, action, continuous, ()))
         executed, _, _ = self._run_action(action, continuous)
-        event = NegativeExampleMarked(state, rejected, action, continuous, executed)
+        event = NegativeExampleMarked(state, rejected, action, continuous, executed, pose)
         self.new_events.append(NewEvent(event, int(self.world.sim.tick)))
 
     def scaffold(self, change: str, **details: Any) -> None:

@@ -20,11 +20,10 @@ from typing import Any
 
 from robota_teach.core.errors import InvalidEventError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, event_type
+from robota_teach.core.khepera.events import PoseTuple
 
 CHUNK_STEPS = 256
 """Steps per ``TrajectoryRecorded`` chunk (see benchmarks/bench_trajectory.py)."""
-
-PoseTuple = tuple[float, float, float]
 
 
 @event_type("TrajectoryRecorded", version=1)

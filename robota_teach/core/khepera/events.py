@@ -4,6 +4,12 @@ Every teaching act is one event. A moulding step records the action the teacher 
 robot's full state vector *before* the action, plus the primitives the simulator actually ran
 (one for a primitive, several when the action is a competence), so a replay can re-drive a fresh
 simulator without re-running action selection.
+
+Teaching steps (moulds, negative examples, goal marks, intermediate-mode executions) also record
+the robot's ``pose`` at that moment: ``(x, y, heading)`` in cm and radians, the simulator's
+ground truth. It is there for analysis (exports, plots) and for a replay to check; nothing the
+robot learns reads it, since the real robot has no such sensor. Steps stored before it was
+recorded (the previous schema version of each) have no pose (None).
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ SCAFFOLD_CHANGES = (
 Label = Annotated[str, Text(64)]
 Action = Annotated[str, Text(64)]
 State = tuple[float, ...]
+PoseTuple = tuple[float, float, float]
 TEACHING = {"robots": ("khepera",), "kinds": ("teaching",)}
 RUN = {"robots": ("khepera",), "kinds": ("run",)}
 
@@ -58,36 +65,52 @@ class LearningStopped(DomainEvent):
     label: Label
 
 
-@event_type("PrimitiveMoulded", version=1, **TEACHING)
+def _no_pose(payload: dict[str, Any]) -> dict[str, Any]:
+    """Teaching steps recorded before poses were have none."""
+    return {**payload, "pose": None}
+
+
+@event_type("PrimitiveMoulded", version=2, **TEACHING)
 @dataclass(frozen=True)
 class PrimitiveMoulded(DomainEvent):
     """One moulding step while learning.
 
     ``action`` is a primitive or an existing competence label; ``state`` the full state vector
-    when the teacher chose it; ``executed`` the primitives the simulator ran for it.
+    when the teacher chose it; ``executed`` the primitives the simulator ran for it; ``pose``
+    where the robot was then (ground truth, never learned from; schema version 2).
     """
 
     action: Action
     continuous: bool
     state: State
     executed: tuple[Action, ...] = ()
+    pose: PoseTuple | None = None
 
 
-@event_type("GoalMarked", version=1, **TEACHING)
+upcaster("PrimitiveMoulded", from_version=1)(_no_pose)
+
+
+@event_type("GoalMarked", version=2, **TEACHING)
 @dataclass(frozen=True)
 class GoalMarked(DomainEvent):
-    """The teacher signalled that the task being learned has reached its goal in ``state``."""
+    """The teacher signalled that the task being learned has reached its goal in ``state``
+    (``pose``: where the robot was, as in a mould; schema version 2)."""
 
     state: State
+    pose: PoseTuple | None = None
 
 
-@event_type("NegativeExampleMarked", version=1, **TEACHING)
+upcaster("GoalMarked", from_version=1)(_no_pose)
+
+
+@event_type("NegativeExampleMarked", version=2, **TEACHING)
 @dataclass(frozen=True)
 class NegativeExampleMarked(DomainEvent):
     """In ``state``, the competence must not do ``rejected``; it should do ``action`` instead.
 
     Stored in the memory table as an ordinary row labelled ``action`` (the correction), while
-    the hierarchy keeps the rejected choice for explanation. ``executed`` is as in a mould.
+    the hierarchy keeps the rejected choice for explanation. ``executed`` and ``pose`` are as
+    in a mould (``pose`` since schema version 2).
     """
 
     state: State
@@ -95,6 +118,10 @@ class NegativeExampleMarked(DomainEvent):
     action: Action
     continuous: bool = False
     executed: tuple[str, ...] = ()
+    pose: PoseTuple | None = None
+
+
+upcaster("NegativeExampleMarked", from_version=1)(_no_pose)
 
 
 @event_type("ScaffoldChanged", version=1, **TEACHING)
@@ -116,14 +143,15 @@ class LessonTaught(DomainEvent):
     seed: int
 
 
-@event_type("CompetenceExecuted", version=2, **TEACHING)
+@event_type("CompetenceExecuted", version=3, **TEACHING)
 @dataclass(frozen=True)
 class CompetenceExecuted(DomainEvent):
     """Intermediate mode: a primitive or competence was run to put the robot in place.
 
     Not a training record. ``executed`` lists the primitives run; ``capped`` is true when a task
     hit its step cap before reaching its goal; ``stopped`` when the teacher stopped the
-    execution after the primitives in ``executed`` (schema version 2).
+    execution after the primitives in ``executed`` (schema version 2); ``pose`` where the robot
+    was before it, as in a mould (schema version 3).
     """
 
     action: Action
@@ -132,12 +160,16 @@ class CompetenceExecuted(DomainEvent):
     executed: tuple[Action, ...] = ()
     capped: bool = False
     stopped: bool = False
+    pose: PoseTuple | None = None
 
 
 @upcaster("CompetenceExecuted", from_version=1)
 def _execution_not_stopped(payload: dict[str, Any]) -> dict[str, Any]:
     """Version 1 had no stop: every recorded execution ran to its end."""
     return {**payload, "stopped": False}
+
+
+upcaster("CompetenceExecuted", from_version=2)(_no_pose)
 
 
 @event_type("RunStepped", version=1, **RUN)
