@@ -84,7 +84,10 @@ def test_parquet_has_one_named_row_per_step_equal_to_the_events(taught: Path,
         (3, "mould", 0, "Avoid", "turn_right"), (3, "negative", 1, "Avoid", "turn_left"),
         (3, "goal", 2, "Avoid", "@goal")]
     assert [r["tick"] for r in rows] == [e.tick for e in steps]
-    assert {r["session"] for r in rows} == {"k1"} and {r["x"] for r in rows} == {None}
+    assert {r["session"] for r in rows} == {"k1"}
+    # teaching steps record where the robot was (ground truth, for analysis)
+    assert [(r["x"], r["y"], r["heading"]) for r in rows] == [e.event.pose for e in steps]
+    assert all(e.event.pose is not None for e in steps)
 
 
 def test_a_run_exports_its_trajectory_with_poses(taught: Path, tmp_path: Path) -> None:

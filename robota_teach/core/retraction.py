@@ -138,10 +138,14 @@ class Retractions:
 
     def covers(self, stored: StoredEvent) -> bool:
         """Whether ``stored`` (an event of this stream) is left out of the memory."""
+        return self.covers_at(stored.version, stored.position)
+
+    def covers_at(self, version: int, position: int) -> bool:
+        """Whether the stream's event at ``version`` (global ``position``) is left out."""
         if self._ranges is None or self._legacy is None:
             self._ranges = _merged(r for r in self.active.values() if not r.by_position)
             self._legacy = _merged(r for r in self.active.values() if r.by_position)
-        return _inside(self._ranges, stored.version) or _inside(self._legacy, stored.position)
+        return _inside(self._ranges, version) or _inside(self._legacy, position)
 
     def kept(self, stored: StoredEvent) -> bool:
         """Whether a projection folds ``stored``: not bookkeeping and not retracted."""

@@ -358,20 +358,36 @@ class EventStore:
         """The stream's rows undecoded, in version order, streamed in batches (exports of long
         sessions never hold them all): (position, version, type, schema version, payload,
         tick, recorded_at)."""
-        sql = (f"SELECT position, version, event_type, schema_version, payload, tick, "
-               f"recorded_at FROM {schema.events.name} WHERE stream = {{mark}} ORDER BY version")
+        columns = "position, version, event_type, schema_version, payload, tick, recorded_at"
+        for rows in self._stream_chunks(columns, stream, (), 2000):
+            yield from rows
+
+    def iter_stream_chunks(self, stream: str, *, skip_types: Sequence[str] = (),
+                           size: int = 2000) -> Iterator[list[tuple[int, int, str, int, str, int]]]:
+        """The stream's rows undecoded, in version order, as lists of up to ``size``, leaving
+        out the event types ``skip_types``: (position, version, type, schema version, payload,
+        tick). For readers that go through every row of a long stream."""
+        columns = "position, version, event_type, schema_version, payload, tick"
+        yield from self._stream_chunks(columns, stream, tuple(skip_types), size)
+
+    def _stream_chunks(self, columns: str, stream: str, skip: tuple[str, ...], size: int
+                       ) -> Iterator[list[Any]]:
+        not_in = f" AND event_type NOT IN ({', '.join(['{mark}'] * len(skip))})" if skip else ""
+        sql = (f"SELECT {columns} FROM {schema.events.name} WHERE stream = {{mark}}{not_in} "
+               f"ORDER BY version")
+        params = (stream, *skip)
         with self.engine.connect() as conn:
             if conn.dialect.name == "sqlite":  # the driver's own cursor: plain tuples, fast
                 cursor = conn.connection.cursor()
-                cursor.execute(sql.format(mark="?"), (stream,))
-                while rows := cursor.fetchmany(2000):
-                    yield from rows
+                cursor.execute(sql.format(mark="?"), params)
+                while rows := cursor.fetchmany(size):
+                    yield list(rows)
                 cursor.close()
                 return
             result = conn.execution_options(stream_results=True).exec_driver_sql(
-                sql.format(mark="%s"), (stream,))
-            while rows := result.fetchmany(2000):
-                yield from (tuple(row) for row in rows)
+                sql.format(mark="%s"), params)
+            while rows := result.fetchmany(size):
+                yield [tuple(row) for row in rows]
 
     def read_raw(self, stream: str) -> list[RawEvent]:
         """The stream's rows as stored (payload text undecoded), in version order."""

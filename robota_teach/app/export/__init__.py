@@ -15,7 +15,7 @@ from typing import Any
 from robota_teach.app.export.rows import (
     KHEPERA_FEATURES,
     columns_of,
-    records,
+    raw_records,
     step_batches,
     step_rows,
 )
@@ -73,5 +73,5 @@ def export_session(store: EventStore, session: str, fmt: str, out: Path,
             "include_retracted": include_retracted, **result}
 
 
-__all__ = ["FORMATS", "KHEPERA_FEATURES", "columns_of", "export_session", "records",
+__all__ = ["FORMATS", "KHEPERA_FEATURES", "columns_of", "export_session", "raw_records",
            "step_batches", "step_rows"]

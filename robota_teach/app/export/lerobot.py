@@ -16,12 +16,13 @@ the second writes each episode's frames in batches, with running statistics.
 from __future__ import annotations
 
 import json
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from robota_teach.app.export.rows import KHEPERA_FEATURES, RowBuilder, records
+from robota_teach.app.export.rows import KHEPERA_FEATURES, StepBatch, batches, numbers
 from robota_teach.app.export.tables import require_pyarrow
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.competences import GOAL_LABEL, PRIMITIVES
@@ -36,21 +37,31 @@ FRAME_KINDS = ("mould", "negative", "goal")
 BATCH = 4096
 
 
-def _frames(store: EventStore, info: SessionInfo, everything: bool, retractions: Any) -> Any:
-    """Batches of the session's frame rows: moulding-episode rows only."""
-    builder = RowBuilder(info)
-    for r in records(store, info.name, everything, retractions):
-        builder.add(r)
-        if builder.rows >= BATCH:
-            yield _keep_frames(builder.take())
-    if builder.rows:
-        yield _keep_frames(builder.take())
+class _Frames:
+    """The frame rows of one batch: moulding-episode rows only; their states parsed on use,
+    all at once."""
+
+    def __init__(self, batch: StepBatch) -> None:
+        c = batch.cols
+        keep = [i for i, (kind, ep) in enumerate(zip(c["kind"], c["episode"], strict=True))
+                if kind in FRAME_KINDS and ep is not None]
+        self.episode: list[int] = [c["episode"][i] for i in keep]
+        self.task: list[str] = [c["competence"][i] for i in keep]
+        self.action: list[str] = [c["primitive"][i] for i in keep]
+        self._texts = ([batch.block[i] for i in keep], [batch.positions[i] for i in keep])
+        self._states: np.ndarray | None = None
+
+    def states(self, lo: int, hi: int) -> np.ndarray:
+        if self._states is None:
+            texts, positions = self._texts
+            self._states = numbers(texts, len(KHEPERA_FEATURES), positions).astype(np.float32)
+        return self._states[lo:hi]
 
 
-def _keep_frames(batch: dict[str, list[Any]]) -> dict[str, list[Any]]:
-    keep = [i for i, (kind, ep) in enumerate(zip(batch["kind"], batch["episode"], strict=True))
-            if kind in FRAME_KINDS and ep is not None]
-    return {name: [col[i] for i in keep] for name, col in batch.items()}
+def _frames(store: EventStore, info: SessionInfo, everything: bool, retractions: Any
+            ) -> Iterator[_Frames]:
+    for batch in batches(store, info, everything, retractions, size=BATCH):
+        yield _Frames(batch)
 
 
 def _survey(store: EventStore, info: SessionInfo, everything: bool, retractions: Any
@@ -58,11 +69,10 @@ def _survey(store: EventStore, info: SessionInfo, everything: bool, retractions:
     """Pass one: session episode -> (task, frames), and the action names."""
     episodes: dict[int, tuple[str, int]] = {}
     actions: set[str] = set()
-    for batch in _frames(store, info, everything, retractions):
-        for ep, task, action in zip(batch["episode"], batch["competence"], batch["primitive"],
-                                    strict=True):
+    for frames in _frames(store, info, everything, retractions):
+        for ep, task in zip(frames.episode, frames.task, strict=True):
             episodes[ep] = (task, episodes.get(ep, (task, 0))[1] + 1)
-            actions.add(action)
+        actions.update(frames.action)
     names = [p for p in PRIMITIVES]
     names += sorted(a for a in actions if a not in PRIMITIVES and a != GOAL_LABEL)
     if GOAL_LABEL in actions:
@@ -128,38 +138,38 @@ class _Writer:
             ("timestamp", pa.float32()), ("frame_index", pa.int64()),
             ("episode_index", pa.int64()), ("index", pa.int64()), ("task_index", pa.int64())])
         self.writer: Any = None
+        self.sink: Any = None
         self.episode: int | None = None
         self.frame = self.index = 0
         self.stats: dict[str, _Stats] = {}
         self.stats_lines: list[str] = []
 
-    def write(self, batch: dict[str, list[Any]]) -> None:
+    def write(self, frames: _Frames) -> None:
         start = 0
-        eps = batch["episode"]
+        eps = frames.episode
         for i in range(1, len(eps) + 1):
             if i == len(eps) or eps[i] != eps[start]:
-                self._write_run(batch, start, i)
+                self._write_run(frames, start, i)
                 start = i
 
-    def _write_run(self, batch: dict[str, list[Any]], lo: int, hi: int) -> None:
+    def _write_run(self, frames: _Frames, lo: int, hi: int) -> None:
         if lo == hi:
             return
-        if batch["episode"][lo] != self.episode:
+        if frames.episode[lo] != self.episode:
             self._close()
-            self._open(batch["episode"][lo])
+            self._open(frames.episode[lo])
         n = hi - lo
         assert self.episode is not None
-        states = np.array([[batch[f][i] for f in KHEPERA_FEATURES] for i in range(lo, hi)],
-                          dtype=np.float32)
+        states = frames.states(lo, hi)
         actions = np.zeros((n, len(self.action_index)), dtype=np.float32)
-        actions[np.arange(n), [self.action_index[a] for a in batch["primitive"][lo:hi]]] = 1.0
-        frames = np.arange(self.frame, self.frame + n, dtype=np.int64)
+        actions[np.arange(n), [self.action_index[a] for a in frames.action[lo:hi]]] = 1.0
+        frame_numbers = np.arange(self.frame, self.frame + n, dtype=np.int64)
         columns: dict[str, np.ndarray] = {
             "observation.state": states, "action": actions,
-            "timestamp": (frames / FPS).astype(np.float32), "frame_index": frames,
+            "timestamp": (frame_numbers / FPS).astype(np.float32), "frame_index": frame_numbers,
             "episode_index": np.full(n, self.index_of[self.episode], dtype=np.int64),
             "index": np.arange(self.index, self.index + n, dtype=np.int64),
-            "task_index": np.full(n, self.task_index[batch["competence"][lo]], dtype=np.int64)}
+            "task_index": np.full(n, self.task_index[frames.task[lo]], dtype=np.int64)}
         pa = self.pa
         arrays = [pa.FixedSizeListArray.from_arrays(pa.array(v.ravel()), v.shape[1])
                   if v.ndim == 2 else pa.array(v) for v in columns.values()]
@@ -176,13 +186,15 @@ class _Writer:
         path = self.root / DATA_PATH.format(episode_chunk=index // CHUNKS_SIZE,
                                             episode_index=index)
         path.parent.mkdir(parents=True, exist_ok=True)
-        self.writer = pq.ParquetWriter(str(path), self.schema)
+        self.sink = self.pa.OSFile(str(path), "wb")
+        self.writer = pq.ParquetWriter(self.sink, self.schema)
         self.episode, self.frame, self.stats = episode, 0, {}
 
     def _close(self) -> None:
         if self.writer is None or self.episode is None:
             return
         self.writer.close()
+        self.sink.close()
         stats = {name: s.to_dict() for name, s in self.stats.items()}
         self.stats_lines.append(json.dumps({"episode_index": self.index_of[self.episode],
                                             "stats": stats}, sort_keys=True))
@@ -208,8 +220,8 @@ def write_lerobot(store: EventStore, session: str, out: Path, include_retracted:
         raise ValidationError(f"{out} exists and is not an empty directory")
     (out / "meta").mkdir(parents=True, exist_ok=True)
     writer = _Writer(out, episodes, actions)
-    for batch in _frames(store, info, include_retracted, retractions):
-        writer.write(batch)
+    for frames in _frames(store, info, include_retracted, retractions):
+        writer.write(frames)
     writer.finish()
     _write_meta(out, info, episodes, actions, writer)
     return {"episodes": len(episodes), "frames": writer.index, "tasks": len(writer.tasks)}

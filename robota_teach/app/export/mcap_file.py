@@ -17,12 +17,21 @@ from __future__ import annotations
 
 import json
 import math
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from robota_teach.app.export.rows import KHEPERA_FEATURES, ROBOTA_LEAD, RowBuilder, records
+from robota_teach.app.export.rows import (
+    KHEPERA_FEATURES,
+    Record,
+    StepBatch,
+    batches,
+    is_current,
+    payload_of,
+)
 from robota_teach.core.errors import ValidationError
 from robota_teach.storage.store import EventStore
+from robota_teach.storage.transfer import retractions_of
 
 TICK_NS = 50_000_000
 _TIME = {"type": "object", "title": "time", "properties": {
@@ -65,16 +74,44 @@ CHANNELS = {"/khepera/state": "robota_teach.KheperaState",
             "/teaching/events": "robota_teach.TeachingEvent"}
 
 
-def _time(tick: int) -> dict[str, int]:
+def _json(value: Any) -> str:
+    """``value`` as a message's JSON has it (sorted keys, compact, ASCII)."""
+    return json.dumps(value, separators=(",", ":"), sort_keys=True)
+
+
+def _template(fields: dict[str, str]) -> str:
+    """A ``str.format`` template of a JSON object whose values are ``fields`` (replacement
+    fields or JSON), keys sorted as ``_json`` sorts them: filled in, it is ``_json`` of the
+    message."""
+    return "{{" + ",".join(f"{_json(k)}:{fields[k]}" for k in sorted(fields)) + "}}"
+
+
+def _fields(*names: str) -> dict[str, str]:
+    """Replacement fields named as the message's keys."""
+    return {name: "{" + name + "}" for name in names}
+
+
+_HEAD = _fields("timestamp", "session", "episode", "step", "position")
+_STATE = _template({**_HEAD, **{f: "{" + str(n) + "}" for n, f in enumerate(KHEPERA_FEATURES)}})
+_PRIMITIVE = _template({**_HEAD, **_fields("kind", "competence", "primitive", "collided")})
+_DRAMA = _template({**_HEAD, **_fields("kind", "unit", "value", "active")})
+_POSE = _template({"timestamp": "{timestamp}", "frame_id": '"arena"', "pose": _template({
+    "position": _template({"x": "{x}", "y": "{y}", "z": "0.0"}),
+    "orientation": _template({"x": "0.0", "y": "0.0", "z": "{z}", "w": "{w}"})})})
+_TEACHING = _template(_fields("timestamp", "session", "position", "version", "tick", "type",
+                              "payload"))
+_FLAG = {None: "null", True: "true", False: "false"}
+
+
+def _stamp(tick: int) -> str:
+    """The ``{sec, nsec}`` time of a tick, as JSON."""
     ns = tick * TICK_NS
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+    return f'{{"nsec":{ns % 1_000_000_000},"sec":{ns // 1_000_000_000}}}'
 
 
-def _pose(x: float, y: float, heading: float, stamp: dict[str, int]) -> dict[str, Any]:
-    half = heading / 2.0
-    return {"timestamp": stamp, "frame_id": "arena", "pose": {
-        "position": {"x": x / 100.0, "y": y / 100.0, "z": 0.0},
-        "orientation": {"x": 0.0, "y": 0.0, "z": math.sin(half), "w": math.cos(half)}}}
+@lru_cache(maxsize=4096)
+def _text(value: str) -> str:
+    return _json(value)
 
 
 class _Log:
@@ -86,10 +123,10 @@ class _Log:
                          for topic, schema in CHANNELS.items()}
         self.counts = dict.fromkeys(CHANNELS, 0)
 
-    def put(self, topic: str, tick: int, message: dict[str, Any]) -> None:
-        data = json.dumps(message, separators=(",", ":"), sort_keys=True).encode()
+    def put(self, topic: str, tick: int, message: str) -> None:
         ns = tick * TICK_NS
-        self.writer.add_message(self.channels[topic], ns, data, ns, self.counts[topic])
+        self.writer.add_message(self.channels[topic], ns, message.encode(), ns,
+                                self.counts[topic])
         self.counts[topic] += 1
 
 
@@ -101,45 +138,71 @@ def write_mcap(store: EventStore, session: str, out: Path, include_retracted: bo
         raise ValidationError("MCAP export needs mcap: pip install 'robota-teach[export]'"
                               ) from None
     info = store.get_session(session)
-    builder = RowBuilder(info)
+    retractions = None if include_retracted else retractions_of(store, session)
+    put = _khepera_steps if info.robot == "khepera" else _robota_steps
     rows = 0
     with open(out, "wb") as handle:
         writer = Writer(handle)
         writer.start(profile="", library="robota-teach")
         log = _Log(writer)
-        for r in records(store, session, include_retracted):
-            if r.event_type != "TrajectoryRecorded" and not r.retracted:
-                log.put("/teaching/events", r.tick, {
-                    "timestamp": _time(r.tick), "session": session, "position": r.position,
-                    "version": r.version, "tick": r.tick, "type": r.event_type,
-                    "payload": r.payload})
-            if builder.add(r):
-                rows += _step_messages(log, builder.take(), info.robot)
+        name = _text(session)
+        for batch in batches(store, info, include_retracted, retractions, sources=True):
+            at = 0
+            for r, n in batch.sources:
+                gone = retractions is not None and retractions.covers_at(r.version, r.position)
+                if r.event_type != "TrajectoryRecorded" and not gone:
+                    log.put("/teaching/events", r.tick, _TEACHING.format(
+                        timestamp=_stamp(r.tick), session=name, position=r.position,
+                        version=r.version, tick=r.tick, type=_text(r.event_type),
+                        payload=_payload_text(r)))
+                put(log, batch, at, at + n, name)
+                at += n
+            rows += len(batch)
         writer.finish()
     return {"rows": rows, "messages": dict(log.counts)}
 
 
-def _step_messages(log: _Log, batch: dict[str, list[Any]], robot: str) -> int:
-    names = list(batch)
-    n = 0
-    for values in zip(*batch.values(), strict=True):
-        row = dict(zip(names, values, strict=True))
-        stamp = _time(row["tick"])
-        step = {"timestamp": stamp, "session": row["session"], "episode": row["episode"],
-                "step": row["step"], "position": row["position"]}
-        if robot == "khepera":
-            log.put("/khepera/state", row["tick"],
-                    {**step, **{f: row[f] for f in KHEPERA_FEATURES}})
-            log.put("/khepera/primitive", row["tick"], {
-                **step, "kind": row["kind"], "competence": row["competence"],
-                "primitive": row["primitive"], "collided": row["collided"]})
-            if row["x"] is not None:
-                log.put("/khepera/pose", row["tick"],
-                        _pose(row["x"], row["y"], row["heading"], stamp))
-        else:
-            active = [u for u in names[len(ROBOTA_LEAD):] if row[u]]
-            log.put("/robota/drama", row["tick"], {**step, "kind": row["kind"],
-                                                   "unit": row["unit"], "value": row["value"],
-                                                   "active": active})
-        n += 1
-    return n
+def _payload_text(r: Record) -> str:
+    """A stored payload as the message's JSON: canonical JSON in ASCII is that already."""
+    if r.text.isascii() and is_current(r):
+        return r.text
+    return _json(payload_of(r))
+
+
+def _khepera_steps(log: _Log, batch: StepBatch, lo: int, hi: int, session: str) -> None:
+    c = batch.cols
+    for i in range(lo, hi):
+        tick = c["tick"][i]
+        episode = c["episode"][i]
+        head = {"timestamp": _stamp(tick), "session": session, "step": c["step"][i],
+                "position": c["position"][i], "episode": "null" if episode is None else episode}
+        log.put("/khepera/state", tick, _STATE.format(*batch.block[i].split(","), **head))
+        log.put("/khepera/primitive", tick, _PRIMITIVE.format(
+            kind=_text(c["kind"][i]), competence=_text(c["competence"][i]),
+            primitive=_text(c["primitive"][i]), collided=_FLAG[c["collided"][i]], **head))
+        pose = batch.poses[i]
+        if pose is not None:
+            x, y, heading = (float(v) for v in pose.split(","))
+            half = heading / 2.0
+            log.put("/khepera/pose", tick, _POSE.format(
+                timestamp=head["timestamp"], x=repr(x / 100.0), y=repr(y / 100.0),
+                z=repr(math.sin(half)), w=repr(math.cos(half))))
+
+
+def _robota_steps(log: _Log, batch: StepBatch, lo: int, hi: int, session: str) -> None:
+    c = batch.cols
+    units = batch.block_names
+    for i in range(lo, hi):
+        tick = c["tick"][i]
+        episode = c["episode"][i]
+        log.put("/robota/drama", tick, _DRAMA.format(
+            timestamp=_stamp(tick), session=session, step=c["step"][i],
+            position=c["position"][i], episode="null" if episode is None else episode,
+            kind=_text(c["kind"][i]), unit=_text(c["unit"][i]), value=c["value"][i],
+            active=_active(units, batch.block[i])))
+
+
+@lru_cache(maxsize=1024)
+def _active(units: tuple[str, ...], bits: str) -> str:
+    """The units whose bit is set, as a JSON list."""
+    return _json([u for u, bit in zip(units, json.loads(f"[{bits}]"), strict=True) if bit])

@@ -1,9 +1,15 @@
 """A session as a table: one row per step, in named columns, streamed in batches.
 
-Every export format reads a session through :func:`records` (its events in order, payloads
-decoded to plain JSON and upcast, retracted and bookkeeping events left out unless asked for)
-and :class:`RowBuilder` (those events as step rows). Nothing holds the whole session: rows are
-handed on in batches of ``BATCH_ROWS``.
+Every export format reads a session through :func:`raw_records` (its stored rows in order,
+payloads still JSON text, retracted and bookkeeping rows left out unless asked for) and a
+robot's batch builder (:mod:`.khepera_steps`, :mod:`.robota_steps`), which turns them into
+:class:`StepBatch` es of up to ``BATCH_ROWS`` rows. Nothing holds the whole session.
+
+A batch is built column by column and keeps each row's numbers (the Khepera state features,
+the Robota unit bits) as the JSON text they are stored as: a CSV line is that text spliced in,
+and Parquet parses a whole batch of it at once (:func:`numbers`). Decoding every payload with
+``json.loads`` and building rows in Python cost several microseconds a step; slicing the
+canonical payloads costs a fraction of one.
 
 Khepera rows: each moulding step, negative example and goal mark of a teaching session (inside
 the learn start ... learn stop episode it belongs to), each intermediate-mode execution (outside
@@ -17,11 +23,13 @@ import json
 from collections.abc import Iterator
 from typing import Any, NamedTuple
 
-from robota_teach.core.events import StoredEvent, registered_types, upcast
-from robota_teach.core.khepera.competences import GOAL_LABEL, STATE_FEATURES
+import numpy as np
+
+from robota_teach.core.errors import InvalidEventError
+from robota_teach.core.events import registered_types, upcast
+from robota_teach.core.khepera.competences import STATE_FEATURES
 from robota_teach.core.retraction import BOOKKEEPING_TYPES, Retractions
 from robota_teach.core.robota.units import DEFAULT_KEYS, unit_names
-from robota_teach.core.trajectory import competence_of
 from robota_teach.storage.store import EventStore, SessionInfo
 from robota_teach.storage.transfer import retractions_of
 
@@ -32,41 +40,65 @@ KHEPERA_FEATURES: tuple[str, ...] = STATE_FEATURES
 COMMON = ("session", "episode", "kind", "step", "tick", "position")
 KHEPERA_COLUMNS = (*COMMON, "competence", *KHEPERA_FEATURES, "primitive", "x", "y", "heading",
                    "collided")
+POSE = ("x", "y", "heading")
 ROBOTA_LEAD = (*COMMON, "unit", "value")
 EPISODE_MARKS = frozenset({"LearningStarted", "LearningStopped"})
 
 
 class Record(NamedTuple):
-    """One stored event as exports read it: its payload as plain JSON (current schema)."""
+    """One stored row as exports read it: the payload still its stored JSON text."""
 
     position: int
     version: int
     event_type: str
-    payload: dict[str, Any]
+    schema_version: int
+    text: str
     tick: int
-    retracted: bool = False
 
 
-def records(store: EventStore, session: str, include_retracted: bool = False,
-            retractions: Retractions | None = None) -> Iterator[Record]:
-    """The session's events in order, streamed; retracted ones and the retraction bookkeeping
-    are left out unless ``include_retracted``. Retracted episode starts and stops still come,
-    marked ``retracted``, so episodes keep their numbers when one is dropped."""
+Row = tuple[int, int, str, int, str, int]
+"""A :class:`Record`'s fields as a plain tuple, as the store hands them over."""
+
+
+def raw_chunks(store: EventStore, session: str, include_retracted: bool = False,
+               retractions: Retractions | None = None) -> Iterator[list[Row]]:
+    """The session's stored rows in order, a list at a time; retracted ones and the
+    retraction bookkeeping are left out unless ``include_retracted``. Retracted episode starts
+    and stops still come, so episodes keep their numbers when one is dropped."""
     if retractions is None and not include_retracted:
         retractions = retractions_of(store, session)
-    active = retractions is not None and bool(retractions.active)
-    current = {name: cls.schema_version for name, cls in registered_types().items()}
-    loads = json.loads
-    for position, version, etype, schema_version, text, tick, _ in store.iter_stream_raw(session):
-        retracted = active and retractions.covers(  # type: ignore[union-attr]
-            StoredEvent(position, session, version, etype, 0, tick, "", None))  # type: ignore[arg-type]
-        if (retracted and etype not in EPISODE_MARKS) or (
-                etype in BOOKKEEPING_TYPES and not include_retracted):
-            continue
-        payload = loads(text)
-        if schema_version != current.get(etype, schema_version):
-            _, payload = upcast(etype, schema_version, payload)
-        yield Record(position, version, etype, payload, tick, retracted)
+    skipped = () if include_retracted else sorted(BOOKKEEPING_TYPES)
+    for rows in store.iter_stream_chunks(session, skip_types=skipped):
+        if retractions is None or not retractions.active:
+            yield rows
+        else:
+            covers = retractions.covers_at
+            yield [r for r in rows if r[2] in EPISODE_MARKS or not covers(r[1], r[0])]
+
+
+def raw_records(store: EventStore, session: str, include_retracted: bool = False,
+                retractions: Retractions | None = None) -> Iterator[Record]:
+    """``raw_chunks`` one :class:`Record` at a time."""
+    for rows in raw_chunks(store, session, include_retracted, retractions):
+        yield from map(Record._make, rows)
+
+
+_CURRENT: dict[str, int] = {}
+
+
+def is_current(r: Record) -> bool:
+    """Whether a record's payload is of its type's current schema (no upcast to make)."""
+    if not _CURRENT:
+        _CURRENT.update({name: cls.schema_version for name, cls in registered_types().items()})
+    return r.schema_version == _CURRENT.get(r.event_type, r.schema_version)
+
+
+def payload_of(r: Record) -> dict[str, Any]:
+    """A record's payload decoded and upcast to the current schema of its type."""
+    payload: dict[str, Any] = json.loads(r.text)
+    if not is_current(r):
+        _, payload = upcast(r.event_type, r.schema_version, payload)
+    return payload
 
 
 def robota_columns(keys: int) -> tuple[str, ...]:
@@ -79,145 +111,112 @@ def columns_of(info: SessionInfo) -> tuple[str, ...]:
     return robota_columns(int(info.settings.get("keys", DEFAULT_KEYS)))
 
 
-class RowBuilder:
-    """Turns records into rows, kept column by column until :meth:`take` hands them on."""
+class StepBatch:
+    """Step rows column by column. ``block`` holds each row's run of numeric columns (the
+    Khepera features, the Robota unit bits) as comma-separated JSON numbers; ``poses`` each
+    Khepera row's ``x,y,heading`` likewise, or None; ``cols`` the other columns but the
+    session's name. ``sources`` (when asked for) are the records the rows came from, each with
+    its number of rows, in order."""
 
-    def __init__(self, info: SessionInfo) -> None:
-        self.info = info
-        self.columns = columns_of(info)
-        self.cols: dict[str, list[Any]] = {c: [] for c in self.columns}
-        self.rows = 0
-        self.episode: int | None = None  # 1-based, counting every episode the session began
-        self.episodes = 0
-        self.competence = ""
-        self.step = 0
-        self.bits = {u: 0 for u in self.columns[len(ROBOTA_LEAD):]}
+    def __init__(self, robot: str, session: str, columns: tuple[str, ...],
+                 block: tuple[str, ...]) -> None:
+        self.robot = robot
+        self.session = session
+        self.columns = columns
+        self.block_names = block
+        skip = {"session", *block, *(POSE if robot == "khepera" else ())}
+        self.cols: dict[str, list[Any]] = {c: [] for c in columns if c not in skip}
+        self.block: list[str] = []
+        self.poses: list[str | None] = []
+        self.positions: list[int] = []
+        self.sources: list[tuple[Record, int]] = []
 
-    def take(self) -> dict[str, list[Any]]:
-        """The rows built so far, as columns; the builder starts a new batch."""
-        batch, self.cols, self.rows = self.cols, {c: [] for c in self.columns}, 0
-        return batch
+    def __len__(self) -> int:
+        return len(self.block)
 
-    def add(self, r: Record) -> int:
-        """Add the rows of one record; returns how many."""
-        before = self.rows
-        if self.info.robot == "khepera":
-            self._khepera(r)
-        else:
-            self._robota(r)
-        return self.rows - before
+    def block_matrix(self) -> np.ndarray:
+        """The block columns as a float64 matrix, one row per step."""
+        return numbers(self.block, len(self.block_names), self.positions)
 
-    # ---- Khepera ---------------------------------------------------------------------------
-    def _khepera(self, r: Record) -> None:
-        t, p = r.event_type, r.payload
-        if t == "PrimitiveMoulded":
-            self._teach(r, "mould", p["action"], p["state"])
-        elif t == "NegativeExampleMarked":
-            self._teach(r, "negative", p["action"], p["state"])
-        elif t == "GoalMarked":
-            self._teach(r, "goal", GOAL_LABEL, p["state"])
-        elif t == "CompetenceExecuted":
-            self._teach(r, "execute", p["action"], p["state"], competence="")
-        elif t == "LearningStarted":
-            self.episodes += 1
-            self.episode, self.competence, self.step = self.episodes, p["label"], 0
-        elif t == "LearningStopped":
-            self.episode, self.competence, self.step = None, "", 0
-        elif t == "TrajectoryRecorded":
-            self._chunk(r)
-        elif t == "RunStepped":
-            chain = tuple(p["chain"])
-            self._row(r, "run", p["step"], r.tick, competence_of(chain), chain[-1], p["state"],
-                      None, p["collided"], episode=1)
+    def pose_matrix(self) -> tuple[np.ndarray, np.ndarray | None] | None:
+        """The poses as a float64 (rows, 3) matrix and the mask of rows without one (None when
+        every row has one); None when no row has a pose."""
+        poses, missing = self.poses, self.poses.count(None)
+        if missing == len(poses):
+            return None
+        if not missing:
+            return numbers(poses, 3, self.positions), None  # type: ignore[arg-type]
+        keep = [n for n, p in enumerate(poses) if p is not None]
+        mask = np.ones(len(poses), bool)
+        mask[keep] = False
+        values = np.zeros((len(poses), 3))
+        values[keep] = numbers([poses[n] for n in keep], 3,  # type: ignore[misc]
+                               [self.positions[n] for n in keep])
+        return values, mask
 
-    def _teach(self, r: Record, kind: str, action: str, state: list[float],
-               competence: str | None = None) -> None:
-        episode = self.episode if competence is None else None
-        self._row(r, kind, self.step, r.tick, self.competence if competence is None else "",
-                  action, state, None, None, episode=episode)
-        self.step += 1
+    def to_columns(self) -> dict[str, list[Any]]:
+        """The rows as plain Python values, column by column (``columns_of`` order)."""
+        n = len(self)
+        block = _json_rows(self.block)
+        extra = dict(zip(self.block_names, ([row[k] for row in block]
+                                            for k in range(len(self.block_names))),
+                         strict=True))
+        if self.robot == "khepera":
+            poses = _json_rows([p if p is not None else "null,null,null" for p in self.poses])
+            extra.update({name: [row[k] for row in poses] for k, name in enumerate(POSE)})
+        extra["session"] = [self.session] * n
+        return {name: self.cols[name] if name in self.cols else extra[name]
+                for name in self.columns}
 
-    def _chunk(self, r: Record) -> None:
-        """A trajectory chunk is columnar already: its columns extend the batch's."""
-        p, c = r.payload, self.cols
-        n, first = len(p["chains"]), p["first_step"]
-        for name, value in (("session", self.info.name), ("episode", self._run_episode()),
-                            ("kind", "run"), ("position", r.position)):
-            c[name].extend([value] * n)
-        c["step"].extend(range(first, first + n))
-        c["tick"].extend(p["ticks"])
-        c["competence"].extend([competence_of(chain) for chain in p["chains"]])
-        c["primitive"].extend([chain[-1] for chain in p["chains"]])
-        for name, column in zip(KHEPERA_FEATURES, zip(*p["states"], strict=True), strict=True):
-            c[name].extend(column)
-        for name, column in zip(("x", "y", "heading"), zip(*p["poses"], strict=True),
-                                strict=True):
-            c[name].extend(column)
-        c["collided"].extend(p["collided"])
-        self.rows += n
 
-    def _run_episode(self) -> int:
-        trial = self.info.settings.get("trial")
-        return int(trial) + 1 if trial is not None else 1
+def _json_rows(texts: list[str]) -> list[list[Any]]:
+    rows: list[list[Any]] = json.loads("[[" + "],[".join(texts) + "]]") if texts else []
+    return rows
 
-    def _row(self, r: Record, kind: str, step: int, tick: int, competence: str, primitive: str,
-             state: list[float], pose: list[float] | None, collided: bool | None,
-             episode: int | None) -> None:
-        c = self.cols
-        c["session"].append(self.info.name)
-        c["episode"].append(episode)
-        c["kind"].append(kind)
-        c["step"].append(step)
-        c["tick"].append(tick)
-        c["position"].append(r.position)
-        c["competence"].append(competence)
-        for name, value in zip(KHEPERA_FEATURES, state, strict=True):
-            c[name].append(value)
-        c["primitive"].append(primitive)
-        x, y, h = pose if pose is not None else (None, None, None)
-        c["x"].append(x)
-        c["y"].append(y)
-        c["heading"].append(h)
-        c["collided"].append(collided)
-        self.rows += 1
 
-    # ---- Robota ----------------------------------------------------------------------------
-    def _robota(self, r: Record) -> None:
-        t, p = r.event_type, r.payload
-        if t in ("SensorChanged", "ActuatorChanged"):
-            kind = "sensor" if t == "SensorChanged" else "actuator"
-            self._bit_row(r, kind, p["unit"], int(p["value"]), int(p["tick"]))
-        elif t == "SoundPlayed":
-            self._bit_row(r, "sound", f"key:{p['key']}", 1, int(p["tick"]), change=False)
-        elif t == "RetrievalRecorded":
-            for unit, tick in zip(p["units"], p["ticks"], strict=True):
-                self._bit_row(r, "retrieved", unit, 1, int(tick), change=False)
+def numbers(texts: list[str], width: int, positions: list[int]) -> np.ndarray:
+    """Rows of ``width`` comma-separated JSON numbers as a float64 matrix, parsed in one go
+    (by pyarrow when installed: its parser rounds exactly as Python's ``float`` does)."""
+    if not texts:
+        return np.zeros((0, width))
+    joined = ",".join(texts)
+    try:
+        import pyarrow as pa
+        import pyarrow.compute as pc
+    except ImportError:
+        try:
+            flat = np.array([float(v) for v in joined.split(",")])
+        except ValueError:
+            flat = np.zeros(0)
+    else:
+        try:
+            cast = pc.cast(pc.split_pattern(pa.array([joined]), ",").flatten(), pa.float64())
+        except (pa.ArrowInvalid, ValueError):
+            flat = np.zeros(0)
+        else:  # its values buffer as it is (to_numpy would import pandas, if installed)
+            flat = np.frombuffer(cast.buffers()[1], np.float64, len(cast), cast.offset * 8)
+    if flat.size != len(texts) * width:
+        raise InvalidEventError(_bad_row(texts, width, positions))
+    return flat.reshape(len(texts), width)
 
-    def _bit_row(self, r: Record, kind: str, unit: str, value: int, tick: int,
-                 change: bool = True) -> None:
-        if change and unit in self.bits:
-            self.bits[unit] = value
-        c = self.cols
-        for name, v in (("session", self.info.name), ("episode", None), ("kind", kind),
-                        ("step", self.step), ("tick", tick), ("position", r.position),
-                        ("unit", unit), ("value", value)):
-            c[name].append(v)
-        for name, bit in self.bits.items():
-            c[name].append(bit)
-        self.step += 1
-        self.rows += 1
+
+def _bad_row(texts: list[str], width: int, positions: list[int]) -> str:
+    for text, position in zip(texts, positions, strict=True):
+        parts = text.split(",")
+        try:
+            [float(v) for v in parts]
+        except ValueError:
+            return f"position {position}: {text!r} is not a list of numbers"
+        if len(parts) != width:
+            return f"position {position}: {len(parts)} values where {width} belong"
+    return "a step row's numbers could not be read"
 
 
 def step_batches(store: EventStore, session: str, include_retracted: bool = False,
                  size: int = BATCH_ROWS) -> Iterator[dict[str, list[Any]]]:
     """The session's step rows, ``size`` at a time, as columns (see ``columns_of``)."""
-    builder = RowBuilder(store.get_session(session))
-    for record in records(store, session, include_retracted):
-        builder.add(record)
-        if builder.rows >= size:
-            yield builder.take()
-    if builder.rows:
-        yield builder.take()
+    for batch in batches(store, store.get_session(session), include_retracted, size=size):
+        yield batch.to_columns()
 
 
 def step_rows(store: EventStore, session: str, include_retracted: bool = False
@@ -227,3 +226,18 @@ def step_rows(store: EventStore, session: str, include_retracted: bool = False
         names = list(batch)
         for values in zip(*batch.values(), strict=True):
             yield dict(zip(names, values, strict=True))
+
+
+def batches(store: EventStore, info: SessionInfo, include_retracted: bool = False,
+            retractions: Retractions | None = None, size: int = BATCH_ROWS,
+            sources: bool = False) -> Iterator[StepBatch]:
+    """The session's rows as :class:`StepBatch` es: a batch ends after the record that brings
+    it to ``size`` rows (a run's chunk adds many at once). ``sources``: keep the records."""
+    chunks = raw_chunks(store, info.name, include_retracted, retractions)
+    if info.robot == "khepera":
+        from robota_teach.app.export.khepera_steps import khepera_batches
+
+        return khepera_batches(info, chunks, size, sources)
+    from robota_teach.app.export.robota_steps import robota_batches
+
+    return robota_batches(store, info, chunks, size, sources)
