@@ -58,7 +58,8 @@ def khepera_batches(info: SessionInfo, chunks: Iterable[list[Row]], size: int, s
                 at += len(take)
                 if rows.count >= size:
                     yield rows.batch
-                    rows.new_batch()
+                    rows.batch.clear()
+                    rows.count = 0
             if end == len(chunk):
                 break
             row, before = chunk[end], rows.count
@@ -71,7 +72,8 @@ def khepera_batches(info: SessionInfo, chunks: Iterable[list[Row]], size: int, s
                 rows.batch.sources.append((Record._make(row), rows.count - before))
             if rows.count >= size:
                 yield rows.batch
-                rows.new_batch()
+                rows.batch.clear()
+                rows.count = 0
             at = end + 1
     if rows.count or rows.batch.sources:
         yield rows.batch

@@ -31,7 +31,7 @@ def robota_batches(store: EventStore, info: SessionInfo, chunks: Iterable[list[R
                 batch.sources.append((r, len(batch) - before))
             if len(batch) >= size:
                 yield batch
-                rows.new_batch()
+                rows.batch.clear()
     if len(rows.batch) or rows.batch.sources:
         yield rows.batch
 

@@ -134,6 +134,12 @@ class StepBatch:
     def __len__(self) -> int:
         return len(self.block)
 
+    def clear(self) -> None:
+        """Empty every column in place (the builder goes on filling the same lists)."""
+        for column in (*self.cols.values(), self.block, self.poses, self.positions,
+                       self.sources):
+            column.clear()
+
     def block_matrix(self) -> np.ndarray:
         """The block columns as a float64 matrix, one row per step."""
         return numbers(self.block, len(self.block_names), self.positions)
@@ -165,7 +171,7 @@ class StepBatch:
             poses = _json_rows([p if p is not None else "null,null,null" for p in self.poses])
             extra.update({name: [row[k] for row in poses] for k, name in enumerate(POSE)})
         extra["session"] = [self.session] * n
-        return {name: self.cols[name] if name in self.cols else extra[name]
+        return {name: list(self.cols[name]) if name in self.cols else extra[name]
                 for name in self.columns}
 
 
@@ -232,7 +238,10 @@ def batches(store: EventStore, info: SessionInfo, include_retracted: bool = Fals
             retractions: Retractions | None = None, size: int = BATCH_ROWS,
             sources: bool = False) -> Iterator[StepBatch]:
     """The session's rows as :class:`StepBatch` es: a batch ends after the record that brings
-    it to ``size`` rows (a run's chunk adds many at once). ``sources``: keep the records."""
+    it to ``size`` rows (a run's chunk adds many at once). ``sources``: keep the records.
+
+    There is one batch object, emptied when the next batch is asked for: use its rows (or copy
+    them) before. So a consumer's batch and the next one never both take up memory."""
     chunks = raw_chunks(store, info.name, include_retracted, retractions)
     if info.robot == "khepera":
         from robota_teach.app.export.khepera_steps import khepera_batches
