@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import pytest
@@ -109,3 +110,57 @@ def test_rebuild_equals_the_live_projection(store, live) -> None:
         append(store, n)
     assert live.rebuild("s") == live.state_at("s")[0]
     assert live.difference_from_rebuild("s") is None
+
+
+def test_a_retraction_refolds_from_the_checkpoint_before_what_it_reaches(store, monkeypatch
+                                                                         ) -> None:
+    monkeypatch.setattr(projections, "CHECKPOINT_MIN", 5)
+    folded: list[int] = []
+
+    class Counting(SumAdapter):
+        def apply(self, state: list[int], stored: StoredEvent) -> list[int]:
+            folded.append(stored.position)
+            return super().apply(state, stored)
+
+    adapters = {"khepera": Counting()}
+    live = MemoryProjections(store, adapters=adapters).attach()
+    store.create_session("s", "khepera", 1)
+    for n in range(60):
+        append(store, n)
+    version = {e.event.n: e.version for e in store.read_stream("s")
+               if isinstance(e.event, TestNoted)}
+
+    def folds_of(append_it: Callable[[], object]) -> int:
+        """How many events the projection folded to take in one append."""
+        folded.clear()
+        append_it()
+        return len(folded)
+
+    def retract(lo: int, hi: int) -> int:
+        return folds_of(lambda: store.append("s", [EventsRetracted(version[lo], version[hi])],
+                                             store.stream_version("s")))
+
+    def expect(kept: list[int]) -> None:
+        assert live.state_at("s")[0] == kept
+        assert live.difference_from_rebuild("s") is None  # equal to a full rebuild
+        fresh = MemoryProjections(store, adapters={"khepera": SumAdapter()})
+        assert fresh.state_at("s")[0] == kept  # and so is a process without the live state
+
+    # the last acts: folded from the checkpoint before them (at most 5 events back, and the
+    # tail after it), not from the start
+    assert retract(55, 57) == 12  # after the checkpoint before 55, less the 3
+    expect([n for n in range(60) if not 55 <= n <= 57])
+    assert retract(3, 4) > 50  # an early one reaches behind every checkpoint after it
+    expect([n for n in range(60) if n not in (3, 4) and not 55 <= n <= 57])
+    for n in range(60, 70):
+        append(store, n)
+        version[n] = store.stream_version("s")
+    # undo the act just taught: folded from the checkpoint the refold above left, 60..68
+    assert retract(69, 69) == 9
+    expect([n for n in range(69) if n not in (3, 4) and not 55 <= n <= 57])
+    late = next(e for e in store.read_stream("s")
+                if e.event == EventsRetracted(version[55], version[57]))
+    restored = folds_of(lambda: store.append("s", [RetractionRestored(late.version)],
+                                             store.stream_version("s")))
+    assert restored > 50  # every checkpoint before 55 predates the (3, 4) retraction
+    expect([n for n in range(69) if n not in (3, 4)])

@@ -12,7 +12,8 @@ positions, which time travel visits most, stay densely covered.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterator
+import sys
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
@@ -21,12 +22,19 @@ from sqlalchemy import Connection
 
 from robota_teach.core.errors import DATA_ERRORS, NotFoundError, ValidationError
 from robota_teach.core.events import StoredEvent, canonical_json
-from robota_teach.core.projection import FoldAdapter, first_difference, fold, fold_tail
-from robota_teach.core.retraction import BOOKKEEPING
+from robota_teach.core.projection import FoldAdapter, first_difference, fold
+from robota_teach.core.retraction import (
+    BOOKKEEPING,
+    BOOKKEEPING_TYPES,
+    Retraction,
+    Retractions,
+    changed_ranges,
+)
 from robota_teach.core.session import SessionStarted
 from robota_teach.storage.store import EventStore
 
 CHECKPOINT_MIN = 256
+MARKS = BOOKKEEPING_TYPES
 Progress = Callable[[int, int], None]
 
 
@@ -82,19 +90,19 @@ class MemoryProjections:
         saved = self.store.load_projection_in(conn, name)
         tracked, last_checkpoint = _tracking(saved)
         live = self._live.pop(stream, None)  # re-inserted only if everything below succeeds
-        if live is None or live.position != tracked:
-            live = self._load(adapter, stream, stored[0].position - 1)
+        if any(isinstance(e.event, BOOKKEEPING) for e in stored):  # which events count changed
+            live = self._load(adapter, stream, stored[0].position - 1, stored)
+        else:
+            if live is None or live.position != tracked:
+                live = self._load(adapter, stream, stored[0].position - 1)
+            if self._prefolded.get(stream) is not live.state:
+                for event in stored:
+                    live.state = adapter.apply(live.state, event)
+            live.position = stored[-1].position
+            live.events += len(stored)
+            live.since_checkpoint += len(stored)
         if last_checkpoint is not None and not self._has_checkpoint(name, last_checkpoint):
             last_checkpoint = None  # the row named a checkpoint that is not there
-        if any(isinstance(e.event, BOOKKEEPING) for e in stored):
-            history = self.store.read_all(stream=stream, until=stored[0].position - 1)
-            live.state = fold_tail(adapter, live.state, list(history), stored)
-        elif self._prefolded.get(stream) is not live.state:
-            for event in stored:
-                live.state = adapter.apply(live.state, event)
-        live.position = stored[-1].position
-        live.events += len(stored)
-        live.since_checkpoint += len(stored)
         checkpoint = self._maybe_checkpoint(conn, adapter, name, live, last_checkpoint)
         self.store.save_projection(
             conn, name, live.position, canonical_json({"checkpoint": checkpoint})
@@ -171,23 +179,53 @@ class MemoryProjections:
 
     # ---- the read path -------------------------------------------------------------------
 
-    def _load(self, adapter: FoldAdapter, stream: str, upto: int) -> LiveMemory:
-        """The memory after every event of ``stream`` up to position ``upto``."""
-        checkpoint = self.store.nearest_checkpoint(projection_name(stream), at=upto)
-        if checkpoint is None:
-            events = list(self.store.read_all(stream=stream, until=upto))
-            return LiveMemory(fold(adapter, events), _last(events), len(events), len(events))
-        position, text = checkpoint
-        tail = list(self.store.read_all(stream=stream, after=position, until=upto))
-        loaded = None if any(isinstance(e.event, BOOKKEEPING) for e in tail) else \
-            _read_checkpoint(adapter, text)
-        if loaded is None:  # a retraction in the tail, or a damaged checkpoint (`check` says)
-            events = list(self.store.read_all(stream=stream, until=upto))
-            return LiveMemory(fold(adapter, events), _last(events), len(events), len(tail))
-        state, count = loaded
+    def _load(self, adapter: FoldAdapter, stream: str, upto: int,
+              new: Sequence[StoredEvent] = ()) -> LiveMemory:
+        """The memory after every event of ``stream`` up to position ``upto``, then ``new``
+        (events being appended, not committed yet), with every retraction among them in force.
+
+        Folded from the latest checkpoint that the retractions and restores after it leave as
+        it was: each changes which events count from the first one it reaches on, so undoing
+        the last act refolds from the checkpoint before that act, not the whole session. From
+        scratch when there is no such checkpoint (or it is damaged: ``check`` says so).
+        """
+        name = projection_name(stream)
+        marks = sorted([*self._marks(stream, upto), *(e for e in new if e.event_type in MARKS)],
+                       key=lambda e: e.position)
+        checkpoint = self.store.nearest_checkpoint(name, at=upto)
+        while checkpoint is not None:
+            reach = self._reach(stream, changed_ranges(marks, after=checkpoint[0]))
+            if reach > checkpoint[0]:
+                break
+            checkpoint = self.store.nearest_checkpoint(name, at=reach - 1)
+        loaded = None if checkpoint is None else _read_checkpoint(adapter, checkpoint[1])
+        state, count, after = adapter.start(), 0, 0
+        if loaded is not None and checkpoint is not None:
+            (state, count), after = loaded, checkpoint[0]
+        tail = [*self.store.read_all(stream=stream, after=after, until=upto), *new]
+        retractions = Retractions.of(marks)
         for event in tail:
-            state = adapter.apply(state, event)
-        return LiveMemory(state, max(position, _last(tail)), count + len(tail), len(tail))
+            if retractions.kept(event):
+                state = adapter.apply(state, event)
+        return LiveMemory(state, max(after, _last(tail)), count + len(tail), len(tail))
+
+    def _marks(self, stream: str, upto: int) -> list[StoredEvent]:
+        """The stream's retractions and restores up to position ``upto``."""
+        return [e for name in sorted(MARKS)
+                for e in self.store.read_all(stream=stream, event_type=name, until=upto)]
+
+    def _reach(self, stream: str, ranges: list[Retraction]) -> int:
+        """The position of the first event any of ``ranges`` reaches (a huge number for
+        none)."""
+        reach = sys.maxsize
+        for r in ranges:
+            if r.by_position:
+                reach = min(reach, r.first)
+                continue
+            first = self.store.read_all(stream=stream, after_version=r.first - 1,
+                                        until_version=r.first, limit=1)
+            reach = min(reach, next((e.position for e in first), reach))
+        return reach
 
     def state_at(self, session: str, position: int | None = None,
                  include_retracted: bool = False) -> tuple[Any, int]:

@@ -156,6 +156,32 @@ class Retractions:
         return sorted((r for r in self.active.values() if r.undo), key=lambda r: r.version)
 
 
+def changed_ranges(marks: Sequence[StoredEvent], after: int) -> list[Retraction]:
+    """The ranges whose events the retractions and restores after position ``after`` changed
+    the counting of. ``marks``: a stream's retractions and restores, in order (a restore's
+    range is the one of the retraction it takes back). Events before every range count as they
+    did at ``after``, so a fold saved there still holds for them."""
+    made: dict[tuple[bool, int], Retraction] = {}  # by (legacy, version or position)
+    ranges = []
+    for stored in marks:
+        event = stored.event
+        if isinstance(event, EventsRetracted):
+            retraction = _in_force(stored, event)
+            made[(False, stored.version)] = made[(True, stored.position)] = retraction
+        elif isinstance(event, RetractionRestored):
+            key = ((False, event.retraction_version) if event.retraction_version is not None
+                   else (True, event.retraction_position or 0))
+            found = made.get(key)
+            if found is None:
+                continue
+            retraction = found
+        else:
+            continue
+        if stored.position > after and retraction.first <= retraction.last:
+            ranges.append(retraction)
+    return ranges
+
+
 def _in_force(stored: StoredEvent, event: EventsRetracted) -> Retraction:
     if event.positions is not None:
         lo, hi = event.positions
