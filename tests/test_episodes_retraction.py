@@ -268,3 +268,21 @@ def test_the_exporters_helper_reads_only_bookkeeping_and_agrees(live_store, db_p
     left_out = retractions_of(live_store, "k")
     assert [e.version for e in stream if left_out.kept(e)] == \
         [e.version for e in effective_events(stream)] == [1, 2, 3, 4, 5, 6, 7, 9, 10]
+
+
+@pytest.mark.parametrize(("payload", "message"), [
+    ({"from_version": 3, "to_version": 99, "reason": "", "undo": False},
+     "retraction reaches version 99, beyond the events before it"),
+    ({"from_version": 6, "to_version": 3, "reason": "", "undo": False},
+     "retraction from version 6 is after its end 3"),
+])
+def test_check_reports_a_stored_retraction_no_import_would_take(live_store, db_path, payload,
+                                                                message) -> None:
+    two_episodes(live_store)
+    raw = RawEvent(0, "EventsRetracted", 2, canonical_json(payload), 9, live_store.clock())
+    with live_store.transaction() as conn:
+        bad = live_store.append_in(conn, "k", [raw], live_store.stream_version("k"))[0]
+    report = json.loads(cli(db_path, "check", "--json").stdout)
+    assert report["ok"] is False
+    assert report["problems"][0] == (f"session 'k': position {bad.position} (version "
+                                     f"{bad.version}): {message}")

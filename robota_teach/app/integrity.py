@@ -19,9 +19,10 @@ from typing import Any
 from robota_teach.app.database import projections_of
 from robota_teach.app.projections import projection_name
 from robota_teach.app.replay import replay
-from robota_teach.core.errors import DATA_ERRORS, InvalidEventError
+from robota_teach.core.errors import DATA_ERRORS, InvalidEventError, ValidationError
 from robota_teach.core.events import StoredEvent, canonical_json, decode, registered_types, upcast
 from robota_teach.core.projection import FoldAdapter, first_difference, fold_tail
+from robota_teach.core.retraction import check_stream
 from robota_teach.core.validation import check_payload
 from robota_teach.storage.store import EventStore, SessionInfo
 
@@ -111,13 +112,25 @@ def _check_memory(store: EventStore, adapter: FoldAdapter,
     except DATA_ERRORS as exc:
         return [f"its memory cannot be checked: an event does not decode ({exc})"]
     name = projection_name(info.name)
-    problems = _check_checkpoints(store, adapter, name, events, report)
+    problems = _retraction_problems(events)
+    problems += _check_checkpoints(store, adapter, name, events, report)
     row = store.load_projection(name)
     if row is not None:
         problems += _projection_row_problems(row, {p for p, _ in store.checkpoints(name)})
     if problems:
         return problems
     return _replayed(store, info.name)
+
+
+def _retraction_problems(events: list[StoredEvent]) -> list[str]:
+    """Its retractions and restores must be ones an import would take (see ``check_stream``)."""
+    position = {e.version: e.position for e in events}
+    try:
+        check_stream([(e.version, e.event) for e in events],
+                     lambda v: f"position {position[v]} (version {v})", stored=True)
+    except ValidationError as exc:
+        return [str(exc)]
+    return []
 
 
 def _replayed(store: EventStore, session: str) -> list[str]:

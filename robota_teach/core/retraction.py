@@ -284,21 +284,25 @@ def retraction_at(events: Sequence[StoredEvent], retraction_position: int) -> St
 
 
 def check_stream(events: Iterable[tuple[int, DomainEvent]],
-                 where: Callable[[int], str] = "version {}".format) -> None:
+                 where: Callable[[int], str] = "version {}".format, stored: bool = False) -> None:
     """Check every retraction and restore of a whole stream, given as (version, event) in order.
 
     For a stream about to be imported: each retraction must name earlier events of the stream
     by version (not its start, no retraction or restore, nothing at or after itself), and each
     restore a retraction in force. The message starts with ``where(version)`` of the offender.
+    ``stored``: a stream checked in the database it was written in, where schema-1 events
+    (naming global positions) are honoured as written.
     """
     bookkeeping: set[int] = set()
     active: set[int] = set()
     for version, event in events:
         if isinstance(event, EventsRetracted):
-            problem = _retraction_problem(version, event, bookkeeping)
+            legacy = stored and event.positions is not None
+            problem = None if legacy else _retraction_problem(version, event, bookkeeping)
             active.add(version)
         elif isinstance(event, RetractionRestored):
-            problem = _restore_problem(event, active)
+            legacy = stored and event.retraction_version is None
+            problem = None if legacy else _restore_problem(event, active)
             active.discard(event.retraction_version or 0)
         else:
             continue
