@@ -225,3 +225,15 @@ def test_a_chunk_event_is_columnar_json() -> None:
     assert json.loads(encode(chunk)) == {"first_step": 0, "states": [[1.0]],
                                          "chains": [["forward"]], "poses": [[1.0, 2.0, 0.0]],
                                          "ticks": [0], "collided": [False]}
+
+
+def test_kept_trials_take_the_next_free_run_names(taught: Path) -> None:
+    with EventStore.open(str(taught)) as store:  # a run named out of turn (as an import may)
+        store.create_session("k1.run2", "khepera", 0, kind="run", settings={})
+    ok(taught, "run", "k1", "--steps", "20")
+    kept = json.loads(ok(taught, "evaluate", "k1", "--trials", "2", "--steps", "20", "--keep",
+                         "--json"))["kept"]
+    assert kept == ["k1.run3", "k1.run4"]  # not run2 again, nor run1 (the run above)
+    with EventStore.open(str(taught)) as store:
+        assert sorted(s.name for s in store.list_sessions(kind="run")) == [
+            "k1.run1", "k1.run2", "k1.run3", "k1.run4"]

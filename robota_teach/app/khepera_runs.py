@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from robota_teach.app.database import projections_of
-from robota_teach.app.khepera_eval import rerun, run_name
+from robota_teach.app.khepera_eval import rerun
 from robota_teach.app.khepera_trials import KeptTrial
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import NewEvent, StoredEvent
@@ -22,7 +22,7 @@ from robota_teach.core.session import SessionStarted
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import WorldSpec
 from robota_teach.sim.khepera.plot import plot_trajectory, run_title
-from robota_teach.storage.store import EventStore, SessionInfo
+from robota_teach.storage.store import EventStore, SessionInfo, free_run_names
 
 
 class TrialKeeper:
@@ -42,11 +42,12 @@ class TrialKeeper:
         self.kept.append(kept)
 
     def commit(self) -> list[str]:
-        """Store the kept trials as ``SESSION.runN`` sessions; returns their names."""
-        first = int(run_name(self.store, self.session).rsplit(".run", 1)[1])
-        names = [f"{self.session}.run{first + n}" for n in range(len(self.kept))]
+        """Store the kept trials as ``SESSION.runN`` sessions, under the next free numbers
+        (chosen inside the transaction, so a concurrent run cannot take one); returns their
+        names."""
         store = self.store
         with store.transaction() as conn:
+            names = free_run_names(conn, self.session, len(self.kept))
             for name, kept in zip(names, self.kept, strict=True):
                 settings = {**kept.settings, "teaching_version": self.teaching_version}
                 started = SessionStarted(name, "khepera", kept.seed, "run", self.session,

@@ -170,8 +170,7 @@ def run(store: EventStore, session: str, trigger: str, plot: Path | None) -> dic
     world = current.world
     trigger = units.normalise_trigger(trigger, world.keys)
     trigger_units = units.trigger_units(trigger, world.keys)
-    runs = [s for s in store.list_sessions(kind="run") if s.parent == session]
-    run_name = f"{session}.run{len(runs) + 1}"
+    run_name = f"{session}.run"  # the store numbers it: the next free N, under its lock
     started = SessionStarted(run_name, "robota", current.info.seed, "run", session, {
         **world.started.settings, "trigger": trigger, "parent_version": current.version,
     })

@@ -404,14 +404,23 @@ class EventStore:
 
 def _free_run_name(conn: Connection, parent: str) -> str:
     """``PARENT.runN`` with the first N from 1 that no session has."""
+    return free_run_names(conn, parent, 1)[0]
+
+
+def free_run_names(conn: Connection, parent: str, count: int) -> list[str]:
+    """The first ``count`` names ``PARENT.runN`` (N from 1 up) that no session has; call it
+    inside the write transaction that creates them, so no other writer takes one meanwhile."""
     cols = schema.sessions.c
     prefix = f"{parent}.run"
     taken = {row[0] for row in conn.execute(
         select(cols.name).where(cols.name.startswith(prefix, autoescape=True)))}
-    n = 1
-    while f"{prefix}{n}" in taken:
+    names: list[str] = []
+    n = 0
+    while len(names) < count:
         n += 1
-    return f"{prefix}{n}"
+        if f"{prefix}{n}" not in taken:
+            names.append(f"{prefix}{n}")
+    return names
 
 
 def _stream_version(conn: Connection, stream: str) -> int:
