@@ -10,7 +10,8 @@ from textual.widgets import RichLog
 from robota_teach.console.teaching import ActResult
 from robota_teach.core.events import StoredEvent
 
-_HIDDEN = {"state", "tick"}  # the state panel shows the vector; the line starts with the tick
+_HIDDEN = {"state", "tick", "pose"}  # the state panel shows the vector, the arena the pose;
+# the line starts with the tick
 _BARE = {"action", "key", "move", "switch", "posture", "change", "label", "level", "unit",
          "value", "text"}  # shown without their names
 
