@@ -219,6 +219,27 @@ def test_lerobot_dataset_has_the_v21_layout_and_the_sessions_episodes(taught: Pa
     assert set(stats[0]["stats"]["action"]) == {"min", "max", "mean", "std", "count"}
 
 
+def test_a_recorded_run_is_a_lerobot_episode_of_its_steps(taught: Path, tmp_path: Path
+                                                          ) -> None:
+    out = tmp_path / "run"
+    result = export(taught, "k1.run1", "lerobot", out)
+    assert (result["episodes"], result["frames"], result["tasks"]) == (1, 300, 1)
+    info = json.loads((out / "meta" / "info.json").read_text())
+    assert (info["total_episodes"], info["total_frames"], info["total_tasks"]) == (1, 300, 1)
+    assert info["features"]["action"]["names"] == list(PRIMITIVES)
+    assert [json.loads(line) for line in (out / "meta" / "tasks.jsonl").read_text().splitlines()
+            ] == [{"task_index": 0, "task": "Wander"}]
+    episode = json.loads((out / "meta" / "episodes.jsonl").read_text())
+    assert (episode["length"], episode["session"], episode["session_episode"]) == (
+        300, "k1.run1", 1)
+    frames = pq.read_table(out / "data/chunk-000/episode_000000.parquet").to_pylist()
+    t = Trajectory.from_events(stored(taught, "k1.run1"))
+    assert [f["observation.state"] for f in frames] == [
+        pytest.approx(s, rel=1e-6) for s in t.states]
+    assert [PRIMITIVES[f["action"].index(1.0)] for f in frames] == t.primitives
+    assert [f["frame_index"] for f in frames] == list(range(300))
+
+
 def test_a_robota_session_exports_its_units_as_columns(db_path: Path, tmp_path: Path) -> None:
     ok(db_path, "session", "new", "d1", "--robot", "robota")
     ok(db_path, "show", "d1", "hand-left")
@@ -237,8 +258,45 @@ def test_a_robota_session_exports_its_units_as_columns(db_path: Path, tmp_path: 
         (e.event.unit, e.event.value, e.event.tick) for e in changes]
     key = next(r for r in rows if r["unit"] == "key:2" and r["value"] == 1)
     assert key["key:2"] == 1 and sum(key[u] for u in unit_names(8)) >= 1
-    with pytest.raises(AssertionError):
-        ok(db_path, "export", "d1", "--format", "lerobot", "-o", str(tmp_path / "ds"))
+    refused = cli(db_path, "export", "d1", "--format", "lerobot", "-o", str(tmp_path / "ds"))
+    assert (refused.exit_code, refused.stderr) == (1, (
+        "Error: session 'd1' is a robota session: a LeRobot dataset pairs each frame's "
+        "observation with the action taken in it, and a DRAMA robot learns associations "
+        "between sensor and actuator changes, not actions chosen frame by frame; export it "
+        "as parquet, csv or mcap\n"))
+    assert not (tmp_path / "ds").exists()
+
+
+def test_robota_rows_carry_the_episodes_episodes_list_numbers(db_path: Path,
+                                                              tmp_path: Path) -> None:
+    ok(db_path, "session", "new", "d1", "--robot", "robota")
+    for act, gap in (("hand-left", "10"), ("2", "320"), ("3", "320"), ("hand-right", "5"),
+                     ("4", "320")):
+        ok(db_path, "press" if act.isdigit() else "show", "d1", act)
+        ok(db_path, "wait", "d1", gap)
+    listed = json.loads(ok(db_path, "episodes", "list", "d1", "--json"))["episodes"]
+    assert [e["number"] for e in listed] == [1, 2]  # the lone key 3 between them is none
+    ok(db_path, "episodes", "drop", "d1", "1")
+
+    def rows(*extra: str) -> list[tuple]:
+        out = tmp_path / f"d1{len(extra)}.parquet"
+        export(db_path, "d1", "parquet", out, *extra)
+        return [(r["episode"], r["step"], r["unit"], r["value"])
+                for r in pq.read_table(out).to_pylist()]
+
+    episode_1 = [(1, 0, "ir:chest_right", 1), (1, 1, "motor:arm_right", 1),
+                 (1, 2, "ir:chest_right", 0), (1, 3, "motor:arm_right", 0),
+                 (1, 4, "key:2", 1), (1, 5, "key:2", 0)]
+    between = [(None, 0, "key:3", 1), (None, 1, "key:3", 0)]
+    episode_2 = [(2, 0, "ir:chest_left", 1), (2, 1, "motor:arm_left", 1),
+                 (2, 2, "ir:chest_left", 0), (2, 3, "key:4", 1), (2, 4, "motor:arm_left", 0),
+                 (2, 5, "key:4", 0)]
+    assert rows("--include-retracted") == episode_1 + between + episode_2
+    assert rows() == between + episode_2  # the dropped episode's rows go; numbers stay
+    ok(db_path, "run", "d1", "--trigger", "show:hand-right")
+    with EventStore.open(str(db_path)) as store:
+        run_rows = list(step_rows(store, "d1.run1"))
+    assert run_rows and {r["episode"] for r in run_rows} == {1}  # a run is its episode 1
 
 
 def test_step_rows_serve_python_callers(taught: Path) -> None:
@@ -250,8 +308,8 @@ def test_step_rows_serve_python_callers(taught: Path) -> None:
 @pytest.mark.parametrize(("args", "message"), [
     (["--format", "xlsx", "-o", "x.xlsx"], "Error: unknown export format 'xlsx'; choose one of "
                                            "jsonl, parquet, csv, mcap, lerobot\n"),
-    (["--format", "lerobot", "-o", "ds"], "Error: session 'k1.run1' is a khepera run session; a "
-     "LeRobot dataset is made of a Khepera teaching session's moulding episodes\n"),
+    (["--format", "lerobot", "-o", "teach.db"], "Error: teach.db exists and is not an empty "
+                                                 "directory\n"),
 ])
 def test_bad_exports_fail_in_one_line_and_write_nothing(taught: Path, tmp_path: Path,
                                                         monkeypatch: pytest.MonkeyPatch,

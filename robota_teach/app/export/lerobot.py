@@ -1,10 +1,12 @@
-"""A Khepera teaching session as a LeRobot v2.1 dataset (pyarrow, the ``export`` extra).
+"""A Khepera session as a LeRobot v2.1 dataset (pyarrow, the ``export`` extra).
 
-Each moulding episode (learn start ... learn stop with at least one step) is an episode; its
-frames are its moulding steps, negative examples and goal marks in order. ``observation.state``
-is the named state vector, ``action`` the chosen action one-hot over the dataset's action names
-(the primitives, then the competences used as actions, then ``@goal``), ``task`` the label of
-the competence being taught. Layout::
+Of a teaching session, each moulding episode (learn start ... learn stop with at least one step)
+is an episode; its frames are its moulding steps, negative examples and goal marks in order,
+its task the label of the competence being taught. A recorded run is one episode: its steps,
+the task the competence it ran. ``observation.state`` is the named state vector, ``action`` the
+chosen action one-hot over the dataset's action names (the primitives, then the competences
+used as actions, then ``@goal``). A Robota session is refused (see :func:`write_lerobot`).
+Layout::
 
     data/chunk-000/episode_000000.parquet ...
     meta/info.json  meta/episodes.jsonl  meta/tasks.jsonl  meta/episodes_stats.jsonl
@@ -34,19 +36,21 @@ FPS = 20  # one frame per teaching step, at the simulator's tick rate (50 ms)
 CHUNKS_SIZE = 1000
 DATA_PATH = "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet"
 FRAME_KINDS = ("mould", "negative", "goal")
+RUN_KINDS = ("run",)
 BATCH = 4096
 
 
 class _Frames:
-    """The frame rows of one batch: moulding-episode rows only; their states parsed on use,
-    all at once."""
+    """The frame rows of one batch: rows of ``kinds`` inside an episode only; their states
+    parsed on use, all at once. ``task``: every frame's task (a run's), else the row's
+    competence."""
 
-    def __init__(self, batch: StepBatch) -> None:
+    def __init__(self, batch: StepBatch, kinds: tuple[str, ...], task: str | None) -> None:
         c = batch.cols
         keep = [i for i, (kind, ep) in enumerate(zip(c["kind"], c["episode"], strict=True))
-                if kind in FRAME_KINDS and ep is not None]
+                if kind in kinds and ep is not None]
         self.episode: list[int] = [c["episode"][i] for i in keep]
-        self.task: list[str] = [c["competence"][i] for i in keep]
+        self.task: list[str] = [c["competence"][i] if task is None else task for i in keep]
         self.action: list[str] = [c["primitive"][i] for i in keep]
         self._texts = ([batch.block[i] for i in keep], [batch.positions[i] for i in keep])
         self._states: np.ndarray | None = None
@@ -60,8 +64,13 @@ class _Frames:
 
 def _frames(store: EventStore, info: SessionInfo, everything: bool, retractions: Any
             ) -> Iterator[_Frames]:
+    kinds: tuple[str, ...]
+    if info.kind == "run":
+        kinds, task = RUN_KINDS, str(info.settings.get("competence", ""))
+    else:
+        kinds, task = FRAME_KINDS, None
     for batch in batches(store, info, everything, retractions, size=BATCH):
-        yield _Frames(batch)
+        yield _Frames(batch, kinds, task)
 
 
 def _survey(store: EventStore, info: SessionInfo, everything: bool, retractions: Any
@@ -207,15 +216,18 @@ class _Writer:
 def write_lerobot(store: EventStore, session: str, out: Path, include_retracted: bool
                   ) -> dict[str, Any]:
     info = store.get_session(session)
-    if info.robot != "khepera" or info.kind != "teaching":
-        raise ValidationError(f"session {session!r} is a {info.robot} {info.kind} session; "
-                              "a LeRobot dataset is made of a Khepera teaching session's "
-                              "moulding episodes")
+    if info.robot != "khepera":
+        raise ValidationError(
+            f"session {session!r} is a {info.robot} session: a LeRobot dataset pairs each "
+            "frame's observation with the action taken in it, and a DRAMA robot learns "
+            "associations between sensor and actuator changes, not actions chosen frame by "
+            "frame; export it as parquet, csv or mcap")
     require_pyarrow()
     retractions = None if include_retracted else retractions_of(store, session)
     episodes, actions = _survey(store, info, include_retracted, retractions)
     if not episodes:
-        raise ValidationError(f"session {session!r} has no moulding episode to export")
+        what = "steps" if info.kind == "run" else "moulding episode"
+        raise ValidationError(f"session {session!r} has no {what} to export")
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ValidationError(f"{out} exists and is not an empty directory")
     (out / "meta").mkdir(parents=True, exist_ok=True)

@@ -2,11 +2,17 @@
 
 The unit bits are the row's block (see ``rows.StepBatch``): their text is made again only when
 a bit changes, so a row costs one decoded payload and a few appends whatever the doll's size.
+
+A teaching row's episode is the one ``episodes list`` numbers: the episode of the teaching act
+(key press, touch, tilt, demonstrator move) the change follows. The episodes are found from the
+acts and waits alone, read before the rows (a small part of the stream); a run's rows are its
+episode 1, as a Khepera run's are.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from bisect import bisect_left
+from collections.abc import Callable, Iterable, Iterator
 
 from robota_teach.app.export.rows import (
     ROBOTA_LEAD,
@@ -16,12 +22,16 @@ from robota_teach.app.export.rows import (
     columns_of,
     payload_of,
 )
+from robota_teach.core.episodes import SENSOR_ACTS, episodes_of
+from robota_teach.core.robota.events import SoundRecorded, TicksWaited
 from robota_teach.storage.store import EventStore, SessionInfo
+
+EpisodeOf = Callable[[int], int | None]
 
 
 def robota_batches(store: EventStore, info: SessionInfo, chunks: Iterable[list[Row]],
                    size: int, sources: bool) -> Iterator[StepBatch]:
-    rows = _RobotaRows(info)
+    rows = _RobotaRows(info, episode_numbers(store, info))
     for chunk in chunks:
         for r in map(Record._make, chunk):
             before = len(rows.batch)
@@ -36,15 +46,40 @@ def robota_batches(store: EventStore, info: SessionInfo, chunks: Iterable[list[R
         yield rows.batch
 
 
+def episode_numbers(store: EventStore, info: SessionInfo) -> EpisodeOf:
+    """Row position -> its episode number (None outside every episode)."""
+    if info.kind == "run":
+        return lambda _position: 1
+    clocked = (*SENSOR_ACTS, TicksWaited, SoundRecorded)
+    names = ["SessionStarted", *(t.event_type for t in clocked)]
+    events = sorted((e for name in names for e in store.read_all(stream=info.name,
+                                                                 event_type=name)),
+                    key=lambda e: e.position)
+    last = store.read_stream(info.name, after_version=store.stream_version(info.name) - 1)
+    if last and (not events or last[-1].position != events[-1].position):
+        events.append(last[-1])  # its tick may be the doll's clock (the last episode open?)
+    acts = [e.position for e in events if isinstance(e.event, SENSOR_ACTS)]
+    number = {m.position: episode.number for episode in episodes_of(events)
+              for m in episode.members if isinstance(m.event, SENSOR_ACTS)}
+
+    def episode_of(position: int) -> int | None:
+        before = bisect_left(acts, position) - 1  # the last act before the row's event
+        return None if before < 0 else number.get(acts[before])
+
+    return episode_of
+
+
 class _RobotaRows:
-    def __init__(self, info: SessionInfo) -> None:
+    def __init__(self, info: SessionInfo, episode_of: EpisodeOf) -> None:
         self.info = info
+        self.episode_of = episode_of
         self.columns = columns_of(info)
         self.units = self.columns[len(ROBOTA_LEAD):]
         self.index = {u: n for n, u in enumerate(self.units)}
         self.bits = [0] * len(self.units)
         self.bits_text = ",".join(map(str, self.bits))
         self.step = 0
+        self.episode: int | None = None
         self.new_batch()
 
     def new_batch(self) -> None:
@@ -70,9 +105,13 @@ class _RobotaRows:
         if n is not None and self.bits[n] != value:
             self.bits[n] = value
             self.bits_text = ",".join(map(str, self.bits))
+        episode = self.episode_of(r.position)
+        if episode != self.episode:
+            self.episode, self.step = episode, 0  # steps count within an episode, as Khepera's
         c = self.batch.cols
-        for name, v in (("episode", None), ("kind", kind), ("step", self.step), ("tick", tick),
-                        ("position", r.position), ("unit", unit), ("value", value)):
+        for name, v in (("episode", episode), ("kind", kind), ("step", self.step),
+                        ("tick", tick), ("position", r.position), ("unit", unit),
+                        ("value", value)):
             c[name].append(v)
         self.batch.block.append(self.bits_text)
         self.batch.positions.append(r.position)
