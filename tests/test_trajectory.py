@@ -237,3 +237,28 @@ def test_kept_trials_take_the_next_free_run_names(taught: Path) -> None:
     with EventStore.open(str(taught)) as store:
         assert sorted(s.name for s in store.list_sessions(kind="run")) == [
             "k1.run1", "k1.run2", "k1.run3", "k1.run4"]
+
+
+def test_concurrent_kept_evaluations_and_runs_never_take_one_name(taught: Path) -> None:
+    """Four processes at once, two keeping three trials each and two running: every run name
+    is chosen under the store's write lock, so all eight are stored, numbered 1 to 8."""
+    import subprocess
+    import sys
+    from concurrent.futures import ThreadPoolExecutor
+
+    base = [str(Path(sys.executable).parent / "robota-teach"), "--db", str(taught)]
+    keep = [*base, "evaluate", "k1", "--trials", "3", "--steps", "20", "--keep", "--json"]
+    run = [*base, "run", "k1", "--steps", "20", "--json"]
+    with ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(lambda c: subprocess.run(c, capture_output=True, text=True),
+                                [keep, run, keep, run]))
+    assert [r.returncode for r in results] == [0] * 4, [r.stderr for r in results]
+    outputs = [json.loads(r.stdout) for r in results]
+    names = [*outputs[0]["kept"], outputs[1]["run"], *outputs[2]["kept"], outputs[3]["run"]]
+    assert sorted(names, key=lambda n: int(n.rsplit("run", 1)[1])) == [
+        f"k1.run{n}" for n in range(1, 9)]
+    for kept in (outputs[0]["kept"], outputs[2]["kept"]):  # one evaluation's are consecutive
+        numbers = [int(n.rsplit("run", 1)[1]) for n in kept]
+        assert numbers == list(range(numbers[0], numbers[0] + 3))
+    with EventStore.open(str(taught)) as store:
+        assert len({s.name for s in store.list_sessions(kind="run")}) == 8
