@@ -37,7 +37,7 @@ CHUNKS_SIZE = 1000
 DATA_PATH = "data/chunk-{episode_chunk:03d}/episode_{episode_index:06d}.parquet"
 FRAME_KINDS = ("mould", "negative", "goal")
 RUN_KINDS = ("run",)
-BATCH = 4096
+BATCH = 2048  # rows read at a time (see rows.BATCH_ROWS)
 
 
 class _Frames:

@@ -33,7 +33,9 @@ from robota_teach.core.robota.units import DEFAULT_KEYS, unit_names
 from robota_teach.storage.store import EventStore, SessionInfo
 from robota_teach.storage.transfer import retractions_of
 
-BATCH_ROWS = 8192
+BATCH_ROWS = 2048
+"""Rows a batch holds: 8192 cost no less time, but the allocator kept what the larger
+batches freed, so a 100k-event export peaked a third higher than a 10k one (bench_export)."""
 KHEPERA_FEATURES: tuple[str, ...] = STATE_FEATURES
 """The names of the Khepera state vector's entries, in order: the one list every export uses."""
 
