@@ -122,7 +122,8 @@ def export(
     """Export a session: JSON Lines for `import`, or step rows for other tools.
 
     parquet and csv: one row per step with named columns; mcap: JSON messages for Foxglove;
-    lerobot: a LeRobot v2.1 dataset of the moulding episodes. parquet, mcap and lerobot need
+    lerobot: a LeRobot v2.1 dataset of a Khepera session's moulding episodes (of a run: its
+    steps, one episode). parquet, mcap and lerobot need
     `pip install 'robota-teach[export]'`. Retracted events (dropped episodes, undone acts)
     are left out unless --include-retracted is given; only a jsonl file with every event can be
     imported again. Example:
