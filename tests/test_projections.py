@@ -152,6 +152,9 @@ def test_a_retraction_refolds_from_the_checkpoint_before_what_it_reaches(store, 
     expect([n for n in range(60) if not 55 <= n <= 57])
     assert retract(3, 4) > 50  # an early one reaches behind every checkpoint after it
     expect([n for n in range(60) if n not in (3, 4) and not 55 <= n <= 57])
+    before = store.read_stream("s")[-1].position - 1  # just before the (3, 4) retraction
+    for reader in (live, MemoryProjections(store, adapters={"khepera": SumAdapter()})):
+        assert reader.state_at("s", before)[0] == [n for n in range(60) if not 55 <= n <= 57]
     for n in range(60, 70):
         append(store, n)
         version[n] = store.stream_version("s")
