@@ -3,7 +3,8 @@
 Each case teaches one built-in lesson in process (no store: the same world and fold the
 commands use) and scores the learner as ``evaluate`` does. Thresholds: taught by a clean
 teacher, every word right both ways and the landmarks' places within the stated bound; by a
-teacher whose transmitter corrupts 30% of its words, at least 90% of the checks right.
+teacher whose transmitter corrupts 30% of its words, at least 90% of the checks right. In every
+case the learner keeps within the stated following distance of the teacher at every tick.
 """
 
 from __future__ import annotations
@@ -31,6 +32,12 @@ def taught(name: str, seed: int, noise: float | None = None) -> tuple[WheeledWor
     return teach_in_process(LESSONS / f"{name}.toml", seed, noise, keep_samples=True)
 
 
+def assert_followed(world: WheeledWorld) -> None:
+    follow = following(world.samples)
+    assert follow["bound_cm"] == 80.0 and follow["within_bound"], follow
+    assert follow["p95_cm"] <= 65.0, follow
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("noise", [0.0, 0.3])
 @pytest.mark.parametrize("seed", [1, 2, 3])
@@ -42,7 +49,7 @@ def test_each_vocabulary_reaches_its_thresholds(lesson, seed, noise):
     (kind,) = plan.teaching.vocabularies
     score = evaluate_vocabulary(net, world.vocabulary, kind)
     assert score["accuracy"] >= (1.0 if noise == 0 else 0.9), score["items"]
-    assert following(world.samples)["within_bound"], following(world.samples)
+    assert_followed(world)
     if kind == "landmarks":
         arena = world.arena
         places = evaluate_places(net, world.vocabulary, network.place_code(world.started.settings),
@@ -55,6 +62,7 @@ def test_each_vocabulary_reaches_its_thresholds(lesson, seed, noise):
 @pytest.mark.slow
 def test_the_tour_records_a_travel_time_as_measured():
     world, _lesson = taught("wheeled-tour", 1)
+    assert_followed(world)
     timed = [(e.event, e.tick) for e in world.log]
     rows = travel_delays(quiet_copy(world.net), timed, world.arena.landmarks())
     recorded = [r for r in rows if r["recorded_s"] is not None and r["measured_mean_s"]]

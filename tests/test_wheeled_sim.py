@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from robota_teach.app.wheeled import settings_for
-from robota_teach.app.wheeled_eval import FOLLOW_BOUND_CM, FOLLOW_MAX_CM
+from robota_teach.app.wheeled_eval import FOLLOW_BOUND_CM
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
 from robota_teach.core.session import SessionStarted
@@ -24,9 +24,9 @@ from robota_teach.core.wheeled.events import (
     WordSpoken,
 )
 from robota_teach.core.wheeled.place import PlaceCode
-from robota_teach.sim.wheeled.arena import parse_arena
+from robota_teach.sim.wheeled.arena import Pose, parse_arena
 from robota_teach.sim.wheeled.noise import FAULTS, transmit
-from robota_teach.sim.wheeled.pilot import Pilot
+from robota_teach.sim.wheeled.pilot import RESUME_AT, WAIT_AT, Pilot
 from robota_teach.sim.wheeled.protocols import compass_round, landmarks_round
 from robota_teach.sim.wheeled.sensing import Detector, beacon_state, compass_point
 from robota_teach.sim.wheeled.world import ReplayMismatchError, WheeledWorld
@@ -125,9 +125,25 @@ def test_the_learner_keeps_within_the_stated_distance_of_a_teacher_touring_the_a
         gaps = [math.hypot(s.teacher.x - s.learner.x, s.teacher.y - s.learner.y)
                 for s in w.samples]
         assert len(gaps) > 800
-        assert np.percentile(gaps, 95) <= FOLLOW_BOUND_CM
-        assert max(gaps) <= FOLLOW_MAX_CM
-        assert np.mean(gaps) < 50.0
+        assert max(gaps) <= FOLLOW_BOUND_CM == 80.0
+        assert np.percentile(gaps, 95) <= 65.0
+        assert np.mean(gaps) < 45.0
+
+
+def test_a_driving_teacher_waits_for_a_learner_left_behind():
+    w = world(1)
+    w.keep_samples = True
+    w.sim.learner.pose = Pose(70.0, 40.0, math.pi / 2)  # 70 cm behind the teacher
+    w.act(TeacherConfigured((), 0.0))
+    assert Pilot(w).go_to(70.0, 300.0) == "reached"
+    gap = {s.tick: math.hypot(s.teacher.x - s.learner.x, s.teacher.y - s.learner.y)
+           for s in w.samples}
+    driven = [(e.tick, e.event.command) for e in w.log if isinstance(e.event, LeaderDriven)]
+    assert [c for _, c in driven] == ["move", "stop", "move", "stop"]
+    (_, _), (stopped, _), (resumed, _), _ = driven
+    assert stopped == 0 and w.sim.teacher.pose.y > 290.0  # 70 cm > WAIT_AT: it waits at once
+    assert gap[resumed - 1] <= RESUME_AT < min(g for t, g in gap.items() if t < resumed - 1)
+    assert max(g for t, g in gap.items() if t >= resumed) <= WAIT_AT + 5.0
 
 
 def test_the_world_runs_the_memory_fold_byte_for_byte():

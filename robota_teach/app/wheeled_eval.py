@@ -43,8 +43,7 @@ from robota_teach.sim.wheeled.pilot import Pilot
 from robota_teach.sim.wheeled.world import DERIVED, Sample, WheeledWorld
 from robota_teach.storage.store import EventStore
 
-FOLLOW_BOUND_CM = 80.0  # the follower's centre-to-centre distance, 95% of the time at least
-FOLLOW_MAX_CM = 170.0  # ... and at every tick (it falls behind when it backs off an obstacle)
+FOLLOW_BOUND_CM = 80.0  # the follower's centre-to-centre distance to the teacher, every tick
 
 
 def learned_network(store: EventStore, session: str) -> Drama:
@@ -71,8 +70,7 @@ def following(samples: list[Sample]) -> dict[str, Any]:
     p95 = float(np.percentile(gaps, 95))
     return {"mean_cm": round(float(gaps.mean()), 1), "p95_cm": round(p95, 1),
             "max_cm": round(float(gaps.max()), 1), "bound_cm": FOLLOW_BOUND_CM,
-            "max_bound_cm": FOLLOW_MAX_CM,
-            "within_bound": bool(p95 <= FOLLOW_BOUND_CM and gaps.max() <= FOLLOW_MAX_CM)}
+            "within_bound": bool(gaps.max() <= FOLLOW_BOUND_CM)}
 
 
 def evaluate_session(store: EventStore, session: str) -> dict[str, Any]:

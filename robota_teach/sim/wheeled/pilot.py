@@ -25,12 +25,17 @@ BOX_MARGIN = 30.0  # cm between a planned path and the box
 LEARNER_CLEARANCE = 2 * ROBOT_RADIUS + 10.0  # cm between the teacher's way and the learner
 MAX_TURN = math.radians(110.0)  # sharper turns are made through a point to one side
 REAIM_EVERY = 25  # ticks between checks that a silent drive is still on course
+WAIT_AT = 60.0  # cm: a driving teacher whose learner is this far behind stops and waits ...
+RESUME_AT = 45.0  # ... until it is this close again (or WAIT_LIMIT ticks have passed)
+WAIT_LIMIT = 200
 
 
 class Pilot:
-    def __init__(self, world: WheeledWorld, speak_actions: bool = False) -> None:
+    def __init__(self, world: WheeledWorld, speak_actions: bool = False,
+                 waits: bool = True) -> None:
         self.world = world
         self.speak_actions = speak_actions
+        self.waits = waits
         self.action_words = {w.means.split(":", 1)[1]: w.word
                              for w in world.vocabulary.of("actions")}
         self.visits: dict[str, int] = {}  # how often each cardinal point was shown
@@ -127,10 +132,23 @@ class Pilot:
             if not self.speak_actions and waited % REAIM_EVERY == REAIM_EVERY - 1 \
                     and self._off_course(x, y):
                 return self._straight(x, y, until)
+            if self.waits and self.world.sim.distance() > WAIT_AT:
+                self._wait_for_learner()
             self.step()
         self.command("stop")
         self.step(self.latency())
         return outcome
+
+    def _wait_for_learner(self) -> None:
+        """Stop until the learner, left behind, has come close again; then drive on. Silent
+        even while the teacher names its actions: the pause is not an action it teaches."""
+        self.world.act(LeaderDriven("stop"))
+        for _ in range(WAIT_LIMIT):
+            if self.world.sim.distance() <= RESUME_AT:
+                break
+            self.step()
+        self.world.act(LeaderDriven("move"))
+        self.step(2)
 
     def _off_course(self, x: float, y: float) -> bool:
         """Drifted so far aside that the target would be missed: stop, turn, go on."""

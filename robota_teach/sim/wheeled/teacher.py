@@ -43,7 +43,9 @@ def teach(world: WheeledWorld, lesson: Lesson, rng: np.random.Generator,
     for kind in plan.vocabularies:
         begun, words = world.clock, _words(world)
         world.act(TeacherConfigured(() if kind == "actions" else (kind,), plan.noise))
-        pilot = Pilot(world, speak_actions=kind == "actions")
+        # Naming its actions, the teacher never pauses for the learner: an unnamed stop and
+        # start inside a named move would blur what the words mean.
+        pilot = Pilot(world, speak_actions=kind == "actions", waits=kind != "actions")
         rounds = 0
         for rounds in range(1, plan.rounds + 1):
             if progress is not None:
