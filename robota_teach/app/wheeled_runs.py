@@ -19,7 +19,7 @@ from robota_teach.sim.wheeled.world import WheeledWorld
 from robota_teach.storage.store import EventStore, SessionInfo
 
 
-def _perform(store: EventStore, info: SessionInfo) -> WheeledWorld:
+def performed_run(store: EventStore, info: SessionInfo) -> WheeledWorld:
     if info.parent is None:
         raise ValidationError(f"run {info.name!r} names no teaching session")
     version = int(info.settings["parent_version"])
@@ -32,14 +32,14 @@ def _perform(store: EventStore, info: SessionInfo) -> WheeledWorld:
 
 def regenerate(store: EventStore, info: SessionInfo) -> list[NewEvent]:
     """Perform a recorded run again: its SessionStarted, then every event it stored."""
-    return list(_perform(store, info).log)
+    return list(performed_run(store, info).log)
 
 
 def plot(store: EventStore, info: SessionInfo, stream: list[StoredEvent], out: Path
          ) -> dict[str, Any]:
     """Draw a recorded run again (both robots' paths, what the learner said), as ``run --plot``
     did: the run is performed again, and must give the events it stored."""
-    world = _perform(store, info)
+    world = performed_run(store, info)
     if [(encode(e.event), e.tick) for e in world.log] != \
             [(encode(s.event), s.tick) for s in stream]:
         raise ValidationError(f"run {info.name!r} does not perform again as it was stored "

@@ -64,11 +64,16 @@ def export_session(store: EventStore, session: str, fmt: str, out: Path,
     if fmt not in FORMATS:
         raise ValidationError(f"unknown export format {fmt!r}; choose one of "
                               f"{', '.join(FORMATS)}")
-    store.get_session(session)
+    robot = store.get_session(session).robot
     out = Path(out)
     if fmt != "lerobot" and out.is_dir():
         raise ValidationError(f"{out} is a directory; give a file name")
-    result = _writer(fmt)(store, session, out, include_retracted)
+    if robot == "wheeled" and fmt != "jsonl":  # step rows of their own (wheeled_steps.py)
+        from robota_teach.app.export import wheeled_steps
+
+        result = wheeled_steps.export(store, session, fmt, out, include_retracted)
+    else:
+        result = _writer(fmt)(store, session, out, include_retracted)
     return {"session": session, "format": fmt, "output": str(out),
             "include_retracted": include_retracted, **result}
 
