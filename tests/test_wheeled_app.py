@@ -205,3 +205,26 @@ def test_a_wheeled_session_takes_a_drama_preset_and_records_every_parameter(db_p
     assert '"ok": true' in cli(db_path, "replay", "p", "--verify", "--json").stdout
     bad = cli(db_path, "session", "new", "q", "--robot", "wheeled", "--drama", "fast")
     assert bad.exit_code == 1 and "unknown DRAMA preset 'fast'" in bad.stderr
+
+
+def test_status_shows_both_robots_what_the_learner_heard_and_its_memory(store, db_path,
+                                                                        tmp_path):
+    app.new_session(store, "w", seed=1)
+    app.radio(store, "w", "move", 40)
+    app.radio(store, "w", "stop", 40)
+    view = json.loads(cli(db_path, "status", "w", "--json", "--last", "2").stdout)
+    assert (view["robot"], view["version"], view["clock"], view["seconds"]) == (
+        "wheeled", 22, 80, 8.0)
+    assert view["teacher"]["command"] == view["learner"]["command"] == "stop"
+    assert view["on"] == ["beacon:close", "compass:N", "incline:level"]
+    assert view["heard"] == {"actions": {"move": 1, "stop": 1}}
+    assert view["learned_connections"] == 20 and len(view["connections"]) == 10
+    assert [e["position"] for e in view["last_events"]] == [21, 22]
+    shown = cli(db_path, "status", "w", "--plot", str(tmp_path / "now.png"))
+    assert shown.exit_code == 0 and (tmp_path / "now.png").stat().st_size > 0
+    assert shown.stdout.splitlines()[0] == "w (wheeled), version 22, clock 80 ticks (8 s)"
+    assert "  heard (actions): move x1, stop x1" in shown.stdout.splitlines()
+    spoken = [e.position for e in store.read_stream("w") if e.event_type == "WordSpoken"]
+    cli(db_path, "retract", "w", "--from", str(spoken[0]), "--to", "22", "--reason", "test")
+    after = json.loads(cli(db_path, "status", "w", "--json").stdout)
+    assert after["learned_connections"] == 0 and after["heard"] == view["heard"]

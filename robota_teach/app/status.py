@@ -25,13 +25,18 @@ def status(store: EventStore, session: str, last: int = LAST_EVENTS,
     """The live session's ``view()``, its ``last`` events, and a figure of it now if ``plot``."""
     if last < 0:
         raise ValidationError(f"--last must be 0 or more, got {last}")
-    live = open_live(store, session)
-    view = live.view()
-    recent = store.read_stream(session, after_version=max(0, live.version - last))
+    if store.get_session(session).robot == "wheeled":  # no live session: re-simulated
+        from robota_teach.app.wheeled_status import view as wheeled_view
+
+        view, version = wheeled_view(store, session, plot)
+    else:
+        live = open_live(store, session)
+        view, version = live.view(), live.version
+        if plot is not None:
+            draw(store, live, Path(plot))
+            view["plot"] = str(plot)
+    recent = store.read_stream(session, after_version=max(0, version - last))
     view["last_events"] = [describe(e) for e in recent] if last else []
-    if plot is not None:
-        draw(store, live, Path(plot))
-        view["plot"] = str(plot)
     return view
 
 

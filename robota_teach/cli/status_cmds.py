@@ -18,11 +18,12 @@ def register(app: typer.Typer) -> None:
 
 def status(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="A khepera or robota teaching session.")],
+    session: Annotated[str, typer.Argument(help="A khepera, robota or wheeled teaching session.")],
     last: Annotated[int, typer.Option("--last", min=0, help="How many recent events to list.")]
     = 10,
     plot: Annotated[Path | None, typer.Option(
-        "--plot", help="Draw it now to a PNG: the Khepera's world, or the doll's last 20 s.")]
+        "--plot", help="Draw it now to a PNG: the Khepera's world, the doll's last 20 s, or "
+        "both wheeled robots' paths so far.")]
     = None,
     as_json: JsonFlag = False,
 ) -> None:
@@ -36,7 +37,8 @@ def status(
     if as_json:
         print_json(view)
         return
-    for line in (khepera_lines(view) if view["robot"] == "khepera" else robota_lines(view)):
+    lines = {"khepera": khepera_lines, "wheeled": wheeled_lines}.get(view["robot"], robota_lines)
+    for line in lines(view):
         say(line)
     if view["last_events"]:
         say("last events:")
@@ -88,3 +90,26 @@ def robota_lines(view: dict[str, Any]) -> list[str]:
     lines += [f"  {c['src']} -> {c['dst']}: cf {c['cf']:g}, tp {c['tp']:.4f}, delay "
               f"{c['delay_ticks']:.1f} ticks" for c in view["connections"]]
     return lines
+
+
+def wheeled_lines(view: dict[str, Any]) -> list[str]:
+    teacher, learner = view["teacher"], view["learner"]
+    names = ", ".join(teacher["names"]) or "nothing by itself"
+    lines = [f"{view['session']} (wheeled), version {view['version']}, clock {view['clock']} "
+             f"ticks ({view['seconds']:g} s)",
+             f"  teacher: {_where(teacher)}, {teacher['command']}; names {names}, "
+             f"noise {teacher['noise']:g}",
+             f"  learner: {_where(learner)}, {learner['command']}; "
+             f"{view['distance_cm']:g} cm behind",
+             f"  on: {', '.join(view['on']) or 'nothing'}"]
+    for kind, words in view["heard"].items():
+        lines.append(f"  heard ({kind}): " + ", ".join(f"{w} x{n}" for w, n in words.items()))
+    lines.append(f"strongest of {view['learned_connections']} learned connections:"
+                 if view["connections"] else "learned connections: none yet")
+    lines += [f"  {c['src']} -> {c['dst']}: cf {c['cf']:g}, delay "
+              f"{c['delay_ticks'] + 0.0:.1f} ticks" for c in view["connections"]]
+    return lines
+
+
+def _where(robot: dict[str, Any]) -> str:
+    return f"({robot['x']:g}, {robot['y']:g}) cm heading {robot['heading_deg']:g} deg"
