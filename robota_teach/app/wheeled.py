@@ -205,16 +205,17 @@ def run_lesson(store: EventStore, lesson_path: Path, session: str | None, seed: 
 
 
 def teach_in_process(lesson_path: Path, seed: int, noise: float | None = None,
-                     keep_samples: bool = False, preset: str | None = None
-                     ) -> tuple[WheeledWorld, Lesson]:
+                     keep_samples: bool = False, preset: str | None = None,
+                     drama: dict[str, Any] | None = None) -> tuple[WheeledWorld, Lesson]:
     """Teach a lesson to a fresh learner without a store (for measurements and tests):
-    the same world, teacher and fold as ``run_lesson``; ``noise`` and the DRAMA ``preset``
-    override the lesson's."""
+    the same world, teacher and fold as ``run_lesson``; ``noise``, the DRAMA ``preset`` and
+    the DRAMA parameters in ``drama`` override the lesson's."""
     lesson = parse_lesson(read_lesson_text(lesson_path), Path(lesson_path).name)
     if noise is not None:
         lesson = replace(lesson, teaching=replace(lesson.teaching, noise=noise))
-    if preset is not None:
-        lesson = replace(lesson, drama={**lesson.drama, "preset": preset})
+    if preset is not None or drama:
+        lesson = replace(lesson, drama={**lesson.drama, **(drama or {}),
+                                        **({"preset": preset} if preset else {})})
     settings = settings_for(_world_ref(lesson.world, Path(lesson_path)), lesson.vocabulary,
                             lesson.drama_overrides, lesson.teaching.erase, lesson.drama_preset)
     world = WheeledWorld(SessionStarted(lesson.name, ROBOT, seed, settings=settings))
