@@ -127,3 +127,16 @@ def test_lerobot_is_refused_for_a_wheeled_session(taught: Path, tmp_path: Path) 
         "Error: session 'w' is a wheeled session: LeRobot datasets need fixed-rate frames; "
         "export it as csv, parquet, mcap or jsonl"]
     assert not (tmp_path / "ds").exists() and sha256(taught) == before
+
+
+def test_python_callers_get_the_same_rows(taught: Path) -> None:
+    from robota_teach.app.export import columns_of, step_batches
+    from robota_teach.app.export import step_rows as any_step_rows
+
+    with EventStore.open(str(taught)) as store:
+        rows = list(step_rows(store, "w"))
+        assert list(any_step_rows(store, "w")) == rows
+        batches = list(step_batches(store, "w", size=7))
+        assert columns_of(store.get_session("w")) == COLUMNS
+    assert [len(b["step"]) for b in batches][:-1] == [7] * (len(batches) - 1)
+    assert [s for b in batches for s in b["step"]] == [r["step"] for r in rows]

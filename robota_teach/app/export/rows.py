@@ -110,6 +110,10 @@ def robota_columns(keys: int) -> tuple[str, ...]:
 def columns_of(info: SessionInfo) -> tuple[str, ...]:
     if info.robot == "khepera":
         return KHEPERA_COLUMNS
+    if info.robot == "wheeled":  # wheeled_steps.py builds those rows
+        from robota_teach.app.export.wheeled_steps import COLUMNS
+
+        return COLUMNS
     return robota_columns(int(info.settings.get("keys", DEFAULT_KEYS)))
 
 
@@ -223,7 +227,13 @@ def _bad_row(texts: list[str], width: int, positions: list[int]) -> str:
 def step_batches(store: EventStore, session: str, include_retracted: bool = False,
                  size: int = BATCH_ROWS) -> Iterator[dict[str, list[Any]]]:
     """The session's step rows, ``size`` at a time, as columns (see ``columns_of``)."""
-    for batch in batches(store, store.get_session(session), include_retracted, size=size):
+    info = store.get_session(session)
+    if info.robot == "wheeled":
+        from robota_teach.app.export.wheeled_steps import step_batches as wheeled_batches
+
+        yield from wheeled_batches(store, session, include_retracted, size)
+        return
+    for batch in batches(store, info, include_retracted, size=size):
         yield batch.to_columns()
 
 

@@ -86,6 +86,14 @@ def step_rows(store: EventStore, session: str, include_retracted: bool = False
             step += 1
 
 
+def step_batches(store: EventStore, session: str, include_retracted: bool = False,
+                 size: int = BATCH_ROWS) -> Iterator[dict[str, list[Any]]]:
+    """The step rows ``size`` at a time, as columns (``COLUMNS``)."""
+    rows = step_rows(store, session, include_retracted)
+    while batch := list(itertools.islice(rows, size)):
+        yield {c: [r[c] for r in batch] for c in COLUMNS}
+
+
 def _row(stored: StoredEvent, at: Sample | None) -> dict[str, Any] | None:
     event = stored.event
     if isinstance(event, RadioSent):
