@@ -8,7 +8,7 @@ and the threshold it must meet, then the teaching budget in the paper's terms.
 
 Run: python3 benchmarks/khepera_seeds.py [--teach-seeds 0-9] [--eval-seeds 100-102]
      [--trials 50] [--jobs 2] [--lessons tidy-up,tidy-up-copper] [--continuous]
-It is CPU-heavy (the full table takes about an hour on 2 cores): use ``nice``.
+It is CPU-heavy (the full table took 36 minutes with --jobs 2 on 2 shared cores): use ``nice``.
 """
 
 from __future__ import annotations
