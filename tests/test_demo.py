@@ -31,3 +31,7 @@ def test_a_second_demo_run_reuses_the_sessions_and_passes_check(tmp_path: Path) 
             assert store.get_session(name).kind == "teaching"
         assert check_database(store).ok
     assert first[0].evaluation["success_rate"] == 1.0
+    # the Khepera lesson's effort in the paper's terms (the lesson's own teaching seed)
+    assert first[1].effort == {"competences": 5, "episodes": 92,
+                               "max_scaffolds_per_competence": 2,
+                               "max_episodes_per_scaffold": 40, "moulds": 983}
