@@ -91,9 +91,9 @@ def test_a_hand_taught_task_is_judged_by_its_goal_and_collisions(hand_taught: Pa
     good = evaluated(hand_taught, "good", "--world", cramped)
     bad = evaluated(hand_taught, "bad", "--world", cramped)
     assert good["criterion"] == bad["criterion"] == "goal-without-collision"
-    assert good["success_rate"] >= 0.9 and good["collisions"] == 0, good["failures"]
-    assert bad["success_rate"] <= 0.5, bad
-    assert all("collision" in f["reason"] for f in bad["failures"])
+    assert good["successes"] == 20 and good["collisions"] == 0, good["failures"]
+    assert bad["successes"] == 5 and bad["collisions"] == 15, bad  # drove on into things
+    assert {f["reason"] for f in bad["failures"]} == {"1 collision(s)"}
     asked = evaluated(hand_taught, "good", "--world", cramped, "--criterion",
                       "goal-without-collision")
     assert asked == good
@@ -105,6 +105,7 @@ def test_a_hand_taught_task_is_judged_by_its_goal_and_collisions(hand_taught: Pa
 def test_another_criterion_can_be_asked_for(hand_taught: Path) -> None:
     result = evaluated(hand_taught, "good", "--criterion", "no-collision:50")
     assert result["criterion"] == "no-collision:50" and result["steps"] == 50
+    assert result["successes"] == 20 and result["collisions"] == 0
     before = sha256(hand_taught)
     refused = cli(hand_taught, "evaluate", "good", "Avoid", "--criterion", "tidy")
     assert refused.exit_code == 1 and refused.stderr.startswith("Error: unknown criterion 'tidy'")
