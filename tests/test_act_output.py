@@ -19,7 +19,7 @@ def test_a_mould_prints_the_pose_the_changed_features_and_a_blocked_step(db_path
     ok(db_path, "scaffold", "k", "robot-move", "--x", "40", "--y", "52", "--heading-deg", "90")
     out = ok(db_path, "mould", "k", "forward", "--times", "12")
     lines = out.splitlines()
-    assert lines[0].startswith("mould forward: 12 event(s) stored (positions 3-14) in 'k'; "
+    assert lines[0].startswith("mould forward: 12 events stored (positions 3-14) in 'k'; "
                                "not learning;")
     assert lines[1].startswith("  pose: (40.") and " cm, heading +" in lines[1]
     assert lines[2].startswith("  changed: repulsive_force 391 -> 2983, repulsive_angle ")
@@ -30,14 +30,14 @@ def test_a_mould_prints_the_pose_the_changed_features_and_a_blocked_step(db_path
     assert data["collisions"] == 1 and data["steps"][0]["collided"] is True
     assert data["stored"][0]["position"] == 15 and data["events"] == 1
     assert set(data["features"]) >= {"repulsive_force", "light_distance", "resistivity"}
-    assert data["warnings"][0].startswith("blocked: 1 of 1 step(s)")
+    assert data["warnings"][0].startswith("blocked: 1 of 1 step could not")
 
 
 def test_a_doll_act_prints_what_happened_in_tick_order(db_path: Path) -> None:
     ok(db_path, "session", "new", "d", "--robot", "robota")
     ok(db_path, "show", "d", "hand-left")
     out = ok(db_path, "wait", "d", "10").splitlines()
-    assert out[0] == "wait 10: 4 event(s) stored (positions 4-7) in 'd'; now at tick 11."
+    assert out[0] == "wait 10: 4 events stored (positions 4-7) in 'd'; now at tick 11."
     assert out[1:] == ["  tick       1  motor:arm_right -> 1",
                        "  tick       4  ir:chest_right -> 0",
                        "  tick       7  motor:arm_right -> 0"]
@@ -56,7 +56,7 @@ def test_status_shows_a_khepera_now_and_draws_its_world(db_path: Path, tmp_path:
     assert "learning 'Avoid' (task)" in out.splitlines()[0]
     assert "  pose: (40.0, 30.0) cm, heading +55 deg" in out
     assert "    repulsive_force    0" in out
-    assert "  Avoid            task      2 rows, k 1, 0 goal(s), top weights: " in out
+    assert "  Avoid            task      2 rows, k 1, 0 goals, top weights: " in out
     assert out.count("PrimitiveMoulded") == 2 and figure.stat().st_size > 5000
     data = json.loads(ok(db_path, "status", "k", "--json"))
     assert data["learning"] == {"mode": "train", "label": "Avoid", "level": "task"}

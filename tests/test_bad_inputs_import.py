@@ -198,7 +198,7 @@ ENVELOPE_CASES: dict[str, tuple[Mutation, str]] = {
     "missing payload": (put(3, "payload", DELETE), "line 4: missing field 'payload'"),
     "extra envelope key": (put(3, "note", 1), "line 4: unknown field 'note'"),
     "position given": (put(3, "position", 4), "line 4: unknown field 'position'"),
-    "left out events": (put(0, "left_out", 2), "leaves out 2 retracted event(s)"),
+    "left out events": (put(0, "left_out", 2), "leaves out 2 retracted events"),
 }
 
 PAYLOAD_CASES: dict[str, tuple[Mutation, str]] = {

@@ -109,7 +109,7 @@ def test_driving_into_a_box_warns_of_the_collision(tmp_path: Path) -> None:
     ok(db, "scaffold", "k1", "robot-move", "--x", "14", "--y", "22", "--heading-deg", "-90")
     messages: list[str] = []
     drive(db, "k1", ["up"] * 2 + [lambda app: messages.append(str(app.screen.message))])
-    assert messages[0].startswith("blocked: 1 of 1 step(s) could not be made (forward)")
+    assert messages[0].startswith("blocked: 1 of 1 step could not be made (forward)")
 
 
 TAUGHT = [("scaffold", "k1", "robot-move", "--x", "30", "--y", "30", "--heading-deg", "180"),

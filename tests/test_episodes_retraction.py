@@ -252,7 +252,7 @@ def test_export_and_memory_show_leave_retracted_events_out_unless_asked(
     other = tmp_path / "other.db"
     refused = cli(other, "import", str(view))
     assert refused.exit_code == 1
-    assert refused.stderr == (f"Error: {view} leaves out 5 retracted event(s), so it cannot "
+    assert refused.stderr == (f"Error: {view} leaves out 5 retracted events, so it cannot "
                               "become a session; export it with --include-retracted to copy "
                               "the whole session\n")
 

@@ -306,8 +306,8 @@ def test_step_rows_serve_python_callers(taught: Path) -> None:
 
 
 @pytest.mark.parametrize(("args", "message"), [
-    (["--format", "xlsx", "-o", "x.xlsx"], "Error: unknown export format 'xlsx'; choose one of "
-                                           "jsonl, parquet, csv, mcap, lerobot\n"),
+    (["--format", "xlsx", "-o", "x.xlsx"], "Error: unknown export format 'xlsx': valid export "
+                                           "formats are jsonl, parquet, csv, mcap, lerobot\n"),
     (["--format", "lerobot", "-o", "teach.db"], "Error: teach.db exists and is not an empty "
                                                  "directory\n"),
 ])

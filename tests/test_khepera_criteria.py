@@ -61,7 +61,7 @@ def test_the_wrong_direction_fails_scared_of_light() -> None:
 def test_a_single_collision_fails_scared_of_light() -> None:
     verdict = scared_of_light(straight(200, lamp_on=True, cm=-1.0, bump_at=50))
     assert not verdict.success
-    assert verdict.reason.startswith("1 collision(s)")
+    assert verdict.reason.split(";")[0] == "1 collision"
     assert verdict.measures["collisions"] == 1.0
 
 
@@ -190,7 +190,7 @@ def test_criteria_are_named_listed_and_parsed() -> None:
     late_bump = straight(300, lamp_on=False, bump_at=250)
     assert judge(choice, late_bump, 400).success  # N given: the budget does not matter
     assert not judge(parse_criterion("no-collision"), late_bump, 400).success
-    for bad, message in (("tidy", "unknown criterion 'tidy'; built-in criteria: scared"),
+    for bad, message in (("tidy", "unknown criterion 'tidy': valid criteria are scared"),
                          ("tidy-up:3", "takes no parameter"),
                          ("no-collision:0", "between 1 and"),
                          ("no-collision:x", "between 1 and")):

@@ -49,7 +49,7 @@ def test_every_built_in_khepera_lesson_is_listed_and_valid() -> None:
          r"line 9: teach 1: field 'level': unknown level 'plan'"),
         ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
          "options = { container = \"fridge\" }\n",
-         r"line 11: teach 1: field 'container': must be one of \['basket', 'cupboard'\]"),
+         r"line 11: teach 1: field 'container': must be one of basket, cupboard, got"),
         ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
          "episodes = 0\n", r"line 11: teach 1: field 'episodes': must be between"),
         ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\ncolour = 1\n",
@@ -57,7 +57,7 @@ def test_every_built_in_khepera_lesson_is_listed_and_valid() -> None:
         ("", r"missing required field 'teach'"),
         ("[[teach]]\ncompetence = \"A\"\nlevel = \"task\"\nteacher = \"deliver\"\n"
          "[evaluation]\ncriterion = \"tidy\"\n",
-         r"line 12: evaluation: field 'criterion': unknown criterion 'tidy'; built-in criteria"),
+         r"line 12: evaluation: field 'criterion': unknown criterion 'tidy': valid criteria are"),
         ("teach = [\n", r"mine.toml: not valid TOML"),
     ],
 )

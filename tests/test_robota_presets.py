@@ -85,7 +85,7 @@ def test_a_bad_preset_is_refused_before_anything_is_written(tmp_path):
     bad = cli(db, "session", "new", "b", "--robot", "robota", "--drama", "literal")
     assert bad.exit_code == 1
     assert bad.stderr.strip() == (
-        "Error: unknown DRAMA preset 'literal': valid presets are paper, robust")
+        "Error: unknown DRAMA preset 'literal': valid DRAMA presets are paper, robust")
     wrong = cli(db, "session", "new", "k", "--robot", "khepera", "--drama", "paper")
     assert wrong.stderr.strip() == "Error: --drama applies to robota and wheeled sessions only"
     assert sha256(db) == before
@@ -206,7 +206,7 @@ def test_same_seed_same_bytes_with_either_preset(store, tmp_path, preset):
 @pytest.mark.parametrize("text, message", [
     ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
     ('{"format": "drama-knowledge", "version": 1, "decay": 0.98, "x": [[[[]]]]}',
-     "unknown field(s) in DRAMA knowledge: x"),
+     "unknown field in DRAMA knowledge: x"),
     ('{"format": "drama-knowledge", "version": 1, "decay": 0.98, "connections": [[[[[1]]]]]}',
      "bad connection"),
     ('{"format": "drama-knowledge", "version": 1, "decay": 0.98, "units": [["key:1"]]}',

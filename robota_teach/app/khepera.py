@@ -15,6 +15,7 @@ from typing import TYPE_CHECKING, Any
 from robota_teach.app.live_khepera import SCAFFOLD_ALIASES, KheperaLive
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.events import LEVELS
+from robota_teach.core.wording import unknown
 
 if TYPE_CHECKING:
     from robota_teach.app.khepera_world import TeachingSession
@@ -60,7 +61,7 @@ def learn_start(store: EventStore, session: str, level: str, label: str,
                 k: int | None = None) -> dict[str, Any]:
     """Start learning ``label`` at ``level``; ``k`` overrides its memory's k rule."""
     if level not in LEVELS:
-        raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
+        raise ValidationError(unknown("level", level, LEVELS))
     return open_live(store, session).learn_start(level, label, k).to_dict()
 
 
@@ -81,8 +82,7 @@ def scaffold(store: EventStore, session: str, change: str, details: dict[str, An
              ) -> dict[str, Any]:
     """Change the environment; ``change`` is a CLI name (object-place, lamp, ...)."""
     if SCAFFOLD_ALIASES.get(change, change) not in SCAFFOLD_ALIASES.values():
-        raise ValidationError(f"unknown scaffold {change!r}; expected one of "
-                              f"{', '.join(SCAFFOLD_ALIASES)}")
+        raise ValidationError(unknown("scaffold change", change, SCAFFOLD_ALIASES))
     return open_live(store, session).scaffold(change, details).to_dict()
 
 

@@ -6,6 +6,16 @@ import math
 from typing import Any
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import one_of, unknown
+
+LAMP_VALUES = ("on", "off")
+
+
+def scaffold_changes() -> tuple[str, ...]:
+    """The changes `scaffold` takes, as the command line spells them."""
+    from robota_teach.app.live_khepera import SCAFFOLD_ALIASES
+
+    return tuple(SCAFFOLD_ALIASES)
 
 
 def scaffold_details(change: str, value: str | None, oid: str | None, material: str | None,
@@ -19,8 +29,8 @@ def scaffold_details(change: str, value: str | None, oid: str | None, material: 
         return given
 
     if change == "lamp":
-        if value not in ("on", "off"):
-            raise ValidationError("scaffold lamp needs 'on' or 'off'")
+        if value not in LAMP_VALUES:
+            raise ValidationError(f"scaffold lamp needs {one_of(LAMP_VALUES)}")
         return {"on": value == "on"}
     if value is not None:
         raise ValidationError(f"scaffold {change} takes no positional value ({value!r})")
@@ -44,5 +54,4 @@ def scaffold_details(change: str, value: str | None, oid: str | None, material: 
         return details
     if change == "container-remove":
         return {"name": need("name", name)}
-    raise ValidationError(f"unknown scaffold {change!r}; expected one of object-place, "
-                          "object-remove, lamp, robot-move, container-place, container-remove")
+    raise ValidationError(unknown("scaffold change", change, scaffold_changes()))

@@ -32,6 +32,7 @@ from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import Executor, TraceStep
 from robota_teach.core.retraction import effective_events
 from robota_teach.core.session import SessionStarted
+from robota_teach.core.wording import unknown
 from robota_teach.sim.khepera import (
     DEFAULT_BARCODES,
     Container,
@@ -117,9 +118,7 @@ def apply_scaffold(sim: KheperaSim, change: str, d: dict[str, Any]) -> None:
         elif change == "container_removed":
             sim.remove_container(str(d["name"]))
         else:
-            raise ValidationError(
-                f"unknown scaffold change {change!r}; expected one of {', '.join(SCAFFOLD_CHANGES)}"
-            )
+            raise ValidationError(unknown("scaffold change", change, SCAFFOLD_CHANGES))
     except KeyError as exc:
         raise ValidationError(f"scaffold {change}: missing detail {exc.args[0]!r}") from None
 
@@ -146,8 +145,8 @@ def _check_state(session: str, item: StoredEvent, stored: tuple[float, ...],
     if tuple(stored) != regenerated:
         raise ReplayDivergedError(
             f"replay of session {session!r} diverged at version {item.version} "
-            f"({item.event_type}): stored state {list(stored)} != regenerated "
-            f"{list(regenerated)}"
+            f"({item.event_type}): stored state ({', '.join(map(str, stored))}) differs from the "
+            f"regenerated ({', '.join(map(str, regenerated))})"
         )
 
 
@@ -260,9 +259,7 @@ class TeachingSession:
 
     def check_action(self, action: str) -> None:
         if not self.hierarchy.is_action(action):
-            raise ValidationError(
-                f"unknown action {action!r}; valid actions: {', '.join(self.hierarchy.actions())}"
-            )
+            raise ValidationError(unknown("action", action, self.hierarchy.actions()))
 
     def _run_action(self, action: str, continuous: bool, watch: StepWatcher | None = None,
                     stop_after: int | None = None) -> tuple[tuple[str, ...], bool, bool]:

@@ -11,6 +11,7 @@ from typing import Any
 from robota_teach.app.robots import robot_support
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.session import ROBOT_KINDS
+from robota_teach.core.wording import unknown
 
 LESSON_DIR = Path(__file__).resolve().parent.parent / "lessons"
 
@@ -46,8 +47,8 @@ def find_lesson(name_or_file: str) -> LessonHeader:
         if not path.is_file():
             raise NotFoundError(f"no lesson file {path}")
         return read_header(path)
-    names = ", ".join(h.name for h in builtin_lessons())
-    raise NotFoundError(f"no lesson named {name_or_file!r}; built-in lessons: {names}")
+    raise NotFoundError(unknown("lesson", name_or_file, (h.name for h in builtin_lessons()))
+                        + " (or give a lesson .toml file)")
 
 
 def read_lesson_text(path: Path) -> str:
@@ -70,6 +71,6 @@ def read_header(path: Path) -> LessonHeader:
             raise ValidationError(f"{path.name}: field {key!r} is missing or not a string")
     if data["robot"] not in ROBOT_KINDS:
         raise ValidationError(
-            f"{path.name}: field 'robot': {data['robot']!r} is not one of {', '.join(ROBOT_KINDS)}"
+            f"{path.name}: field 'robot': {unknown('robot', data['robot'], ROBOT_KINDS)}"
         )
     return LessonHeader(data["name"], data["robot"], str(data.get("description", "")), path)

@@ -38,6 +38,7 @@ from robota_teach.core.khepera.competences import STATE_FEATURES
 from robota_teach.core.khepera.events import LEVELS
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.selection import TraceStep
+from robota_teach.core.wording import unknown
 from robota_teach.sim.khepera import KheperaSim
 
 T = TypeVar("T")
@@ -123,7 +124,7 @@ class KheperaLive(LiveSession):
     def learn_start(self, level: str, label: str, k: int | None = None) -> KheperaAct:
         """Start learning ``label`` at ``level``; ``k`` overrides its memory's k rule."""
         if level not in LEVELS:
-            raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
+            raise ValidationError(unknown("level", level, LEVELS))
         if k is not None and (isinstance(k, bool) or not 1 <= k <= 50):
             raise ValidationError(f"k must be between 1 and 50, got {k!r}")
         return self._act("learn start", lambda t: t.start(level, label, k))
@@ -143,8 +144,7 @@ class KheperaLive(LiveSession):
         or an event name (``object_placed``, ...); ``details`` as in the event."""
         kind = SCAFFOLD_ALIASES.get(change, change)
         if kind not in SCAFFOLD_ALIASES.values():
-            raise ValidationError(f"unknown scaffold {change!r}; expected one of "
-                                  f"{', '.join(SCAFFOLD_ALIASES)}")
+            raise ValidationError(unknown("scaffold change", change, SCAFFOLD_ALIASES))
         return self._act(f"scaffold {change}", lambda t: t.scaffold(kind, **dict(details)))
 
     def execute(self, action: str, continuous: bool = False, watch: Watcher | None = None

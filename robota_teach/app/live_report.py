@@ -14,6 +14,7 @@ from typing import Any
 
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.khepera.competences import STATE_FEATURES
+from robota_teach.core.wording import count
 
 NEAR_FORCE = 1000.0
 """A repulsive force from here up means an obstacle within about a centimetre of the body (one
@@ -84,7 +85,7 @@ def warnings_for(steps: list[StepInfo], features: dict[str, float]) -> list[str]
     blocked = [s.primitive for s in steps if s.collided]
     if blocked:
         names = ", ".join(sorted(set(blocked)))
-        found.append(f"blocked: {len(blocked)} of {len(steps)} step(s) could not be made "
+        found.append(f"blocked: {len(blocked)} of {count(len(steps), 'step')} could not be made "
                      f"({names}): the robot is pressed against an obstacle")
     force = features["repulsive_force"]
     if force >= NEAR_FORCE:

@@ -12,6 +12,7 @@ from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.khepera.competences import check_label
 from robota_teach.core.knn import MemoryTable, c45
 from robota_teach.core.knn.events import MemoryTableImported
+from robota_teach.core.wording import unknown
 from robota_teach.storage.store import EventStore
 
 WEIGHT_TOLERANCE = 1e-12
@@ -71,7 +72,7 @@ def parse_state(text: str, feature_names: tuple[str, ...]) -> tuple[dict[str, fl
             raise ValidationError(f"--state: expected name=value, got {part!r}")
         if name not in feature_names:
             raise ValidationError(
-                f"--state: unknown feature {name!r}; features: {', '.join(feature_names)}"
+                "--state: " + unknown("feature", name, feature_names)
             )
         try:
             values[name] = float(value)
@@ -90,7 +91,7 @@ def query(store: EventStore, session: str, competence: str, state: str,
     """The choice of ``competence`` in ``state``; features left out are an error unless
     ``fill`` says how to complete them (see :data:`FILLS`)."""
     if fill is not None and fill not in FILLS:
-        raise ValidationError(f"unknown --fill {fill!r}; choose {', '.join(FILLS)}")
+        raise ValidationError(unknown("--fill", fill, FILLS, "values"))
     table, position = table_of(store, session, competence, at)
     if len(table) == 0:
         raise ValidationError(f"memory table {competence!r} is empty at position {position}")
@@ -214,8 +215,8 @@ def import_c45(store: EventStore, path: Path, session: str, competence: str) -> 
         existing, _ = tables_at(store, session)
         if competence in existing and existing[competence].feature_names != tuple(names):
             raise ValidationError(
-                f"table {competence!r} has features {list(existing[competence].feature_names)}, "
-                f"the file has {names}"
+                f"table {competence!r} has features "
+                f"{', '.join(existing[competence].feature_names)}; the file has {', '.join(names)}"
             )
         store.append(session, [event], store.stream_version(session))
     return {"session": session, "competence": competence, "rows": len(labels),

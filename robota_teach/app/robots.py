@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.session import ROBOT_KINDS
+from robota_teach.core.wording import unknown
 
 if TYPE_CHECKING:
     from robota_teach.core.projection import FoldAdapter
@@ -68,5 +69,5 @@ def robot_support(kind: str) -> RobotSupport:
     """The entry of robot ``kind``; a kind outside the table is refused."""
     support = ROBOTS.get(kind) if isinstance(kind, str) else None
     if support is None:
-        raise ValidationError(f"unknown robot {kind!r}; choose one of {', '.join(ROBOTS)}")
+        raise ValidationError(unknown("robot", kind, ROBOTS))
     return support

@@ -23,12 +23,14 @@ def demo(
     ctx: typer.Context,
     as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
     report: Annotated[Path, typer.Option(
-        "--report", help="Directory for the HTML report of every experiment.")] = Path(
-        "robota-teach-report"),
+        "--report", metavar="DIR", help="Directory for the HTML report of every experiment.")]
+    = Path("robota-teach-report"),
 ) -> None:
     """Teach both robots every built-in experiment, run and evaluate them, and summarise.
 
     A second run reuses the sessions the first one taught and evaluates them again.
+
+    Example: robota-teach --db demo.db demo --report demo-report
     """
     store = get_store(ctx, create=True)
     with progress_bar("demo") as progress:

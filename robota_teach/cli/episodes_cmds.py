@@ -11,6 +11,7 @@ from rich.table import Table
 from robota_teach.app import episodes as service
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, console, new_typer, print_json
+from robota_teach.core.wording import count
 
 episodes_app = new_typer(
     "List a teaching session's episodes, and drop or restore them by number.\n\n"
@@ -42,7 +43,7 @@ def list_(ctx: typer.Context, session: Session, as_json: JsonFlag = False) -> No
         print_json(data)
         return
     table = Table("#", "positions", "ticks", "events", "state", "summary",
-                  title=f"{data['count']} episode(s) of {session} ({data['robot']})")
+                  title=f"{count(data['count'], 'episode')} of {session} ({data['robot']})")
     table.columns[4].no_wrap = True
     for e in data["episodes"]:
         table.add_row(str(e["number"]), _span(e["positions"]), _span(e["ticks"]),

@@ -24,6 +24,7 @@ from typer._click.globals import get_current_context
 from typer.core import TyperGroup
 
 from robota_teach import __version__
+from robota_teach.cli.metavars import name_values_naturally
 from robota_teach.core.errors import RobotaTeachError, ValidationError
 from robota_teach.core.validation import INT64_MAX, INT64_MIN
 
@@ -97,7 +98,8 @@ _JSON_OPTION = _probe_option("as_json")
 
 
 def _prepare_command(command: Any) -> None:
-    """Give a command ``--version`` and ``--json`` and bound its numeric options (once)."""
+    """Give a command ``--version`` and ``--json``, bound its numeric options and name its
+    values naturally in help (once)."""
     if getattr(command, "_rt_prepared", False):
         return
     command._rt_prepared = True
@@ -108,6 +110,7 @@ def _prepare_command(command: Any) -> None:
         command.params.append(_JSON_OPTION)
     if command.callback is not None:
         command.callback = _checked(command.callback)
+    name_values_naturally(command)
 
 
 def _checked(callback: Any) -> Any:

@@ -11,6 +11,7 @@ from robota_teach.app import replay as replay_service
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, console, fail, print_json
 from robota_teach.cli.teach_cmds import progress_bar, render_result
+from robota_teach.core.wording import count
 
 Session = Annotated[str, typer.Argument(help="A teaching session.")]
 
@@ -25,24 +26,40 @@ def register(app: typer.Typer) -> None:
 
 def rebuild(
     ctx: typer.Context,
-    session: Annotated[str | None, typer.Argument(help="Session (default: all).")] = None,
+    session: Annotated[str | None, typer.Argument(
+        help="The session whose memory to rebuild (default: every session's).")] = None,
+    as_json: JsonFlag = False,
 ) -> None:
-    """Rebuild learned memories from scratch, from the event log."""
+    """Rebuild learned memories from scratch, from the event log.
+
+    Example: robota-teach rebuild k1
+    """
     store = get_store(ctx, create=False)
     with progress_bar("rebuilding") as progress:
         names = maintenance.rebuild(store, session, progress)
-    console.print(f"Rebuilt {len(names)} session memor{'y' if len(names) == 1 else 'ies'}.")
+    if as_json:
+        print_json({"rebuilt": list(names)})
+        return
+    console.print(f"Rebuilt {count(len(names), 'session memory', 'session memories')}.")
 
 
 def retract(
     ctx: typer.Context,
     session: Session,
-    from_position: Annotated[int, typer.Option("--from", help="First position to leave out.")],
-    to_position: Annotated[int, typer.Option("--to", help="Last position to leave out.")],
+    from_position: Annotated[int, typer.Option(
+        "--from", metavar="POS", help="First position to leave out.")],
+    to_position: Annotated[int, typer.Option(
+        "--to", metavar="POS", help="Last position to leave out.")],
     reason: Annotated[str, typer.Option("--reason", help="Why (kept in the log).")] = "",
     as_json: JsonFlag = False,
 ) -> None:
-    """Forget a bad demonstration: its events stay in the log but leave the memory."""
+    """Forget a bad demonstration: its events stay in the log but leave the memory.
+
+    Positions are those `events list --session SESSION` shows. To drop a whole episode by its
+    number, `episodes drop` is simpler.
+
+    Example: robota-teach retract k1 --from 3 --to 5 --reason "bumped the wall"
+    """
     store = get_store(ctx, create=False)
     result = maintenance.retract(store, session, from_position, to_position, reason)
     render_result(result, as_json)
@@ -51,10 +68,14 @@ def retract(
 def restore(
     ctx: typer.Context,
     session: Session,
-    retraction: Annotated[int, typer.Argument(help="Position of the retraction to undo.")],
+    retraction: Annotated[int, typer.Argument(
+        metavar="POS", help="Position of the retraction to undo, as `retract` printed it.")],
     as_json: JsonFlag = False,
 ) -> None:
-    """Undo a retraction."""
+    """Undo a retraction.
+
+    Example: robota-teach restore k1 8
+    """
     store = get_store(ctx, create=False)
     render_result(maintenance.restore(store, session, retraction), as_json)
 
@@ -64,6 +85,8 @@ def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
 
     Every memory is compared with a rebuild, and every teaching session is replayed in a fresh
     simulator: its events and world checkpoints must be exactly what its commands give.
+
+    Example: robota-teach check --json
     """
     store = get_store(ctx, create=False)
     with progress_bar("checking") as progress:
@@ -74,7 +97,7 @@ def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
         console.print(
             f"{report.events} events, {report.sessions} sessions, "
             f"{report.projections} memories checked: "
-            + ("OK" if report.ok else f"{len(report.problems)} problem(s)")
+            + ("OK" if report.ok else count(len(report.problems), "problem"))
         )
         for problem in report.problems[:20]:
             console.print(f"  - {problem}")
@@ -86,11 +109,15 @@ def replay(
     ctx: typer.Context,
     session: Session,
     verify: Annotated[
-        bool, typer.Option("--verify", help="Compare regenerated events and memory.")
+        bool, typer.Option("--verify", help="Compare regenerated events and memory with the "
+                                            "stored ones, and fail if they differ.")
     ] = False,
     as_json: JsonFlag = False,
 ) -> None:
-    """Re-execute a session's teaching commands in a fresh simulator, from its recorded seed."""
+    """Re-execute a session's teaching commands in a fresh simulator, from its recorded seed.
+
+    Example: robota-teach replay k1 --verify
+    """
     store = get_store(ctx, create=False)
     with progress_bar(f"replaying {session}") as progress:
         report = replay_service.replay(store, session, verify, progress)

@@ -17,13 +17,31 @@ from robota_teach.cli.framework import (
     new_typer,
     print_json,
 )
+from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import count, one_of, unknown
 
 memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
 
 SHOW_ROWS = 20
-At = Annotated[int | None, typer.Option("--at", min=0, help="As it was at this position.")]
-KOption = Annotated[int | None, typer.Option("--k", min=1, help="Override the k rule.")]
+At = Annotated[int | None, typer.Option(
+    "--at", min=0, metavar="POS", help="As it was at this position of the event log.")]
+KOption = Annotated[int | None, typer.Option(
+    "--k", min=1, help="k to use instead of the table's k rule.")]
+SessionArg = Annotated[str, typer.Argument(help="A Khepera teaching session.")]
+CompetenceArg = Annotated[str, typer.Argument(help="A task or behaviour label.")]
+FormatOption = Annotated[str, typer.Option(
+    "--format", help="c45, the only format there is (C4.5, as TiMBL reads it).")]
+
+
+def features_text() -> str:
+    from robota_teach.core.khepera.competences import STATE_FEATURES
+
+    return one_of(STATE_FEATURES, "and")
+
+
+def fills_text() -> str:
+    return one_of(memory_service.FILLS)
 
 
 def register(app: typer.Typer) -> None:
@@ -33,8 +51,8 @@ def register(app: typer.Typer) -> None:
 @memory_app.command("show")
 def show(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
-    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
+    session: SessionArg,
+    competence: CompetenceArg,
     at: At = None,
     include_retracted: IncludeRetractedFlag = False,
     as_json: JsonFlag = False,
@@ -51,7 +69,8 @@ def show(
         print_json(data)
         return
     console.print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
-                  f"{data['size']} rows, k = {data['k']}" + (" (k rule)" if data["k_rule"] else "")
+                  f"{count(data['size'], 'row')}, k = {data['k']}"
+                  + (" (k rule)" if data["k_rule"] else "")
                   + (", retracted events included" if include_retracted else ""))
     console.print(weights_table(data["weights"]))
     shown = data["rows"][:SHOW_ROWS]
@@ -66,24 +85,32 @@ def show(
 @memory_app.command("query")
 def query(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
-    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
-    state: Annotated[str, typer.Option("--state", help="name=value,... for every feature.")],
+    session: SessionArg,
+    competence: CompetenceArg,
+    state: Annotated[str, typer.Option(
+        "--state", metavar="NAME=VALUE,...",
+        help=f"A value for every feature of the table (a Khepera table's: {features_text()}).")],
     fill: Annotated[str | None, typer.Option(
-        "--fill", help="typical: features left out of --state take the table's median.")]
+        "--fill", metavar="HOW",
+        help=f"{fills_text()}: features left out of --state take the table's median.")]
     = None,
     k: KOption = None,
     at: At = None,
     as_json: JsonFlag = False,
 ) -> None:
-    """Which action would this memory choose in a state, and why."""
+    """Which action would this memory choose in a state, and why.
+
+    Example: robota-teach memory query k1 Avoid --state repulsive_force=800,repulsive_angle=0
+    --fill typical
+    """
     data = memory_service.query(get_store(ctx, create=False), session, competence, state, k, at,
                                 fill)
     if as_json:
         print_json(data)
         return
-    console.print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes {data['votes']}"
-                  + (f", tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
+    votes = ", ".join(f"{label} {n}" for label, n in data["votes"].items())
+    console.print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes: {votes}"
+                  + (f"; tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
     if data["filled"]:
         console.print("features left out, taken as the table's median: " + ", ".join(
             f"{name}={_num(value)}" for name, value in data["filled"].items()))
@@ -99,7 +126,7 @@ def level_table(level: dict[str, Any], state: dict[str, float],
     table = Table("feature", "weight", "query",
                   *(f"row {r['index']}: {r['label']}" for r in rows),
                   title=f"level {level['level']}: distance {level['distance']:.6g}"
-                  + (f" ({len(level['rows'])} rows, first 4 shown)" if len(level["rows"]) > 4
+                  + (f" ({len(level['rows'])} rows, the first 4 shown)" if len(level["rows"]) > 4
                      else ""))
     for i, (name, value) in enumerate(state.items()):
         cells = [f"{_num(r['features'][i])} ({_num(r['contributions'][i])})" for r in rows]
@@ -114,14 +141,19 @@ def diff(
     other: Annotated[str | None, typer.Argument(
         help="COMPETENCE with --from/--to; or a second SESSION [COMPETENCE].")] = None,
     competence: Annotated[str | None, typer.Argument(help="Competence, for two sessions.")] = None,
-    from_position: Annotated[int | None, typer.Option("--from", min=0)] = None,
-    to_position: Annotated[int | None, typer.Option("--to", min=0)] = None,
+    from_position: Annotated[int | None, typer.Option(
+        "--from", min=0, metavar="POS", help="The earlier position of one session.")] = None,
+    to_position: Annotated[int | None, typer.Option(
+        "--to", min=0, metavar="POS", help="The later position of one session.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
     """What changed: rows added and removed, weights, k, predictions flipped on a probe set.
 
     Forms: `memory diff SESSION COMPETENCE --from POS --to POS`, or
     `memory diff SESSION_A SESSION_B [COMPETENCE]`.
+
+    Example: robota-teach memory diff k1 Avoid --from 3 --to 7 (or: robota-teach memory diff
+    demo-tidy-up demo-tidy-up-copper TidyUp)
     """
     store = get_store(ctx, create=False)
     if from_position is not None or to_position is not None:
@@ -145,15 +177,23 @@ def diff(
 @memory_app.command("export")
 def export(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="A Khepera teaching session.")],
-    competence: Annotated[str, typer.Argument(help="A task or behaviour label.")],
+    session: SessionArg,
+    competence: CompetenceArg,
     output: Annotated[Path, typer.Option("-o", "--output", help="C4.5 data file to write.")],
-    fmt: Annotated[str, typer.Option("--format", help="Only c45.")] = "c45",
+    fmt: FormatOption = "c45",
+    as_json: JsonFlag = False,
 ) -> None:
-    """Export a table as C4.5 data, with its feature names in a .names file beside it."""
+    """Export a table as C4.5 data, with its feature names in a .names file beside it.
+
+    Example: robota-teach memory export k1 Avoid -o avoid.data (writes avoid.names too)
+    """
     _c45_only(fmt)
     data = memory_service.export_c45(get_store(ctx, create=False), session, competence, output)
-    console.print(f"Wrote {data['rows']} rows to {data['data']} and names to {data['names']}.")
+    if as_json:
+        print_json(data)
+        return
+    say(f"Wrote {count(data['rows'], 'row')} to {data['data']} and the feature names to "
+        f"{data['names']}.")
 
 
 @memory_app.command("import")
@@ -162,25 +202,40 @@ def import_(
     file: Annotated[Path, typer.Argument(help="C4.5 data (features..., class per line).")],
     session: Annotated[str, typer.Option("--session", help="Session (created if missing).")],
     competence: Annotated[str, typer.Option("--competence", help="Table label.")],
-    fmt: Annotated[str, typer.Option("--format", help="Only c45.")] = "c45",
+    fmt: FormatOption = "c45",
+    as_json: JsonFlag = False,
 ) -> None:
-    """Import a C4.5 table (a .names file beside it names the features) as events."""
+    """Import a C4.5 table (a .names file beside it names the features) as events.
+
+    Example: robota-teach memory import avoid.data --session lab --competence Avoid
+    """
     _c45_only(fmt)
     data = memory_service.import_c45(get_store(ctx, create=True), file, session, competence)
-    console.print(f"Imported {data['rows']} rows into {competence!r} of session {session!r}.")
+    if as_json:
+        print_json(data)
+        return
+    say(f"Imported {count(data['rows'], 'row')} into {competence!r} of session {session!r}.")
 
 
 @memory_app.command("classify")
 def classify(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="A session.")],
-    competence: Annotated[str, typer.Argument(help="A table label.")],
-    input_file: Annotated[Path, typer.Option("--input", help="C4.5 rows to classify.")],
+    session: Annotated[str, typer.Argument(help="A session with a memory table.")],
+    competence: Annotated[str, typer.Argument(help="The table's label.")],
+    input_file: Annotated[Path, typer.Option(
+        "--input", help="C4.5 rows to classify (a class column, if there, is ignored).")],
     k: KOption = None,
+    as_json: JsonFlag = False,
 ) -> None:
-    """Print one predicted label per input line, in order."""
+    """Print one predicted label per input line, in order.
+
+    Example: robota-teach memory classify lab Avoid --input probes.data
+    """
     labels = memory_service.classify(get_store(ctx, create=False), session, competence,
                                      input_file, k)
+    if as_json:
+        print_json(labels)
+        return
     typer.echo("\n".join(labels))
 
 
@@ -193,10 +248,11 @@ def weights_table(weights: dict[str, float]) -> Table:
 
 def render_diff(name: str, d: dict[str, Any]) -> None:
     if memory_service.is_empty_diff(d):
-        console.print(f"[bold]{name}[/bold]: no difference ({d['size']['from']} rows)")
+        console.print(f"[bold]{name}[/bold]: no difference ({count(d['size']['from'], 'row')})")
         return
-    console.print(f"[bold]{name}[/bold]: {d['size']['from']} -> {d['size']['to']} rows, "
-                  f"{len(d['rows_added'])} added, {len(d['rows_removed'])} removed")
+    console.print(f"[bold]{name}[/bold]: {d['size']['from']} -> "
+                  f"{count(d['size']['to'], 'row')}, {len(d['rows_added'])} added, "
+                  f"{len(d['rows_removed'])} removed")
     for key, sign in (("rows_added", "+"), ("rows_removed", "-")):
         for row in d[key]:
             console.print(f"  {sign} {row['label']}: " + ", ".join(
@@ -212,7 +268,7 @@ def render_diff(name: str, d: dict[str, Any]) -> None:
 
 def _c45_only(fmt: str) -> None:
     if fmt != "c45":
-        raise ValidationError(f"unknown format {fmt!r}; only c45 is supported")
+        raise ValidationError(unknown("format", fmt, ("c45",)))
 
 
 def _num(value: float) -> str:

@@ -6,6 +6,8 @@ from typing import Any
 
 import typer
 
+from robota_teach.core.wording import count
+
 
 def say(text: str) -> None:
     """One line of output, as it is (no markup, no wrapping)."""
@@ -13,13 +15,13 @@ def say(text: str) -> None:
 
 
 def stored_text(result: dict[str, Any]) -> str:
-    """``3 event(s) stored (positions 12-14)``, from an act's result."""
+    """``3 events stored (positions 12-14)``, from an act's result."""
     positions = [s["position"] for s in result["stored"]]
     if not positions:
         return "nothing stored"
     span = (f"position {positions[0]}" if len(positions) == 1
             else f"positions {positions[0]}-{positions[-1]}")
-    return f"{len(positions)} event(s) stored ({span})"
+    return f"{count(len(positions), 'event')} stored ({span})"
 
 
 def pose_text(pose: dict[str, Any]) -> str:

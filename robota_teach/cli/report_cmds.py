@@ -8,7 +8,8 @@ from typing import Annotated
 import typer
 
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import JsonFlag, console, print_json
+from robota_teach.cli.framework import JsonFlag, print_json
+from robota_teach.cli.render import say
 
 
 def register(app: typer.Typer) -> None:
@@ -19,10 +20,10 @@ def report(
     ctx: typer.Context,
     sessions: Annotated[list[str], typer.Argument(metavar="SESSION",
                                                   help="Teaching sessions to report on.")],
-    output: Annotated[Path, typer.Option("-o", "--output",
+    output: Annotated[Path, typer.Option("-o", "--output", metavar="DIR",
                                          help="Directory to write the pages and figures to.")],
     trials: Annotated[int, typer.Option(help="Evaluation trials per Khepera session.")] = 20,
-    seed: Annotated[int, typer.Option(help="Evaluation seed.")] = 0,
+    seed: Annotated[int, typer.Option(help="Seed of the evaluation's random worlds.")] = 0,
     as_json: JsonFlag = False,
 ) -> None:
     """Write an HTML report per session: effort, memory, evaluation, the paper beside ours.
@@ -30,7 +31,7 @@ def report(
     Each page shows the teaching effort, the memory, the evaluation with its figures, and what
     the paper reports beside what was measured.
 
-    Example: robota-teach report demo-tidy-up demo-robota-sequences -o report
+    Example: robota-teach report scared-of-light d1 -o report
     """
     from robota_teach.app.report import write_reports
 
@@ -40,5 +41,5 @@ def report(
         print_json(result)
         return
     for page in result["pages"]:
-        console.print(f"Wrote {page}")
-    console.print(f"Open {result['index']} in a browser.")
+        say(f"Wrote {page}")
+    say(f"Open {result['index']} in a browser.")

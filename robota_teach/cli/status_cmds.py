@@ -10,6 +10,7 @@ import typer
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, print_json
 from robota_teach.cli.render import pose_text, say
+from robota_teach.core.wording import count
 
 
 def register(app: typer.Typer) -> None:
@@ -71,8 +72,8 @@ def khepera_lines(view: dict[str, Any]) -> list[str]:
         else:
             weights = ", ".join(f"{w['feature']} {w['weight']:.2f}" for w in c.get(
                 "top_weights", ())) or "none"
-            detail = f"{c['rows']} rows, k {c.get('k', '-')}, {c['goals']} goal(s), " \
-                     f"top weights: {weights}"
+            detail = f"{count(c['rows'], 'row')}, k {c.get('k', '-')}, " \
+                     f"{count(c['goals'], 'goal')}, top weights: {weights}"
         top = " (the behaviour run by default)" if c["label"] == hierarchy["top"] else ""
         lines.append(f"  {c['label']:<16} {c['level']:<9} {detail}{top}")
     return lines

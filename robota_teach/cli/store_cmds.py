@@ -19,8 +19,10 @@ from robota_teach.cli.framework import (
     print_json,
     shorten,
 )
+from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, encode
+from robota_teach.core.wording import count, one_of
 from robota_teach.storage.database import describe
 from robota_teach.storage.schema import SCHEMA_VERSION
 
@@ -34,22 +36,32 @@ def register(app: typer.Typer) -> None:
     app.add_typer(events_app, name="events")
 
 
-def init(ctx: typer.Context) -> None:
-    """Create the database (or upgrade an older one in place)."""
+def init(ctx: typer.Context, as_json: JsonFlag = False) -> None:
+    """Create the database (or upgrade an older one in place).
+
+    Example: robota-teach --db lab.db init
+    """
     get_store(ctx, create=True)
     where = describe(db_target(ctx))
-    console.print(f"Database {where} is ready (schema version {SCHEMA_VERSION}).")
+    if as_json:
+        print_json({"database": where, "schema_version": SCHEMA_VERSION})
+        return
+    console.print(f"Database {where} is ready (schema version {SCHEMA_VERSION}).",
+                  highlight=False)
 
 
 def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
-    """List every session: teaching sessions and recorded runs."""
+    """List every session: teaching sessions and recorded runs.
+
+    Example: robota-teach session list --json
+    """
     store = get_store(ctx, create=False)
     counts = store.event_counts()
     rows = [{**s.to_dict(), "events": counts.get(s.name, 0)} for s in store.list_sessions()]
     if as_json:
         print_json(rows)
         return
-    table = Table(title=f"{len(rows)} session(s)")
+    table = Table(title=count(len(rows), "session"))
     table.add_column("name", no_wrap=True)
     for column in ("robot", "kind", "events"):
         table.add_column(column, no_wrap=True)
@@ -62,10 +74,13 @@ def sessions_list(ctx: typer.Context, as_json: JsonFlag = False) -> None:
 
 def sessions_show(
     ctx: typer.Context,
-    session: Annotated[str, typer.Argument(help="Session name.")],
+    session: Annotated[str, typer.Argument(help="A session: a teaching session or a run.")],
     as_json: JsonFlag = False,
 ) -> None:
-    """Show one session: its settings and a count of its events by type."""
+    """Show one session: its settings and a count of its events by type.
+
+    Example: robota-teach session show k1
+    """
     store = get_store(ctx, create=False)
     info = store.get_session(session)
     by_type: dict[str, int] = {}
@@ -78,10 +93,11 @@ def sessions_show(
     for key in ("name", "robot", "kind", "parent", "seed", "created_at", "events"):
         value = "-" if data[key] is None else data[key]
         console.print(f"[bold]{key}[/bold]: {escape(str(value))}", highlight=False)
-    console.print(f"[bold]settings[/bold]: {json.dumps(info.settings, sort_keys=True)[:300]}")
+    settings = shorten(json.dumps(info.settings, sort_keys=True), 300)
+    console.print(f"[bold]settings[/bold]: {escape(settings)}", highlight=False)
     table = Table("event type", "count")
-    for name, count in sorted(by_type.items()):
-        table.add_row(name, str(count))
+    for name, number in sorted(by_type.items()):
+        table.add_row(name, str(number))
     console.print(table)
 
 
@@ -90,11 +106,15 @@ def events_list(
     ctx: typer.Context,
     session: Annotated[str | None, typer.Option("--session", help="Only this session.")] = None,
     event_type: Annotated[str | None, typer.Option("--type", help="Only this event type.")] = None,
-    after: Annotated[int, typer.Option("--after", min=0, help="Only after this position.")] = 0,
+    after: Annotated[int, typer.Option("--after", min=0, metavar="POS",
+                                       help="Only after this position.")] = 0,
     limit: Annotated[int | None, typer.Option("--limit", min=1, help="At most N events.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
-    """List stored events in position order."""
+    """List stored events in position order.
+
+    Example: robota-teach events list --session k1 --type PrimitiveMoulded --limit 5
+    """
     store = get_store(ctx, create=False)
     if session is not None:
         store.get_session(session)
@@ -113,9 +133,10 @@ def export(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="Session to export (teaching or run).")],
     output: Annotated[Path, typer.Option(
-        "-o", "--output", help="File to write (a directory for lerobot).")],
+        "-o", "--output", metavar="FILE|DIR", help="File to write (a directory for lerobot).")],
     fmt: Annotated[str, typer.Option(
-        "--format", help="jsonl (for import), parquet, csv, mcap or lerobot.")] = "jsonl",
+        "--format", help=f"{export_formats_text()}; jsonl is the one `import` reads.")]
+    = "jsonl",
     include_retracted: IncludeRetractedFlag = False,
     as_json: JsonFlag = False,
 ) -> None:
@@ -126,8 +147,9 @@ def export(
     steps, one episode). parquet, mcap and lerobot need
     `pip install 'robota-teach[export]'`. Retracted events (dropped episodes, undone acts)
     are left out unless --include-retracted is given; only a jsonl file with every event can be
-    imported again. Example:
-    robota-teach export scared-of-light --format parquet -o steps.parquet
+    imported again.
+
+    Example: robota-teach export scared-of-light --format parquet -o steps.parquet
     """
     from robota_teach.app.export import export_session
 
@@ -139,19 +161,24 @@ def export(
     if fmt == "jsonl":
         left_out = result.get("left_out", 0)
         note = f" ({left_out} retracted left out)" if left_out else ""
-        console.print(f"Exported {result['events']} events of {session!r} to {output}{note}.")
+        say(f"Exported {count(result['events'], 'event')} of {session!r} to {output}{note}.")
     elif fmt == "lerobot":
-        console.print(f"Exported {result['episodes']} episodes ({result['frames']} frames) of "
-                      f"{session!r} to {output}.")
+        say(f"Exported {count(result['episodes'], 'episode')} "
+            f"({count(result['frames'], 'frame')}) of {session!r} to {output}.")
     else:
-        console.print(f"Exported {result['rows']} rows of {session!r} to {output} ({fmt}).")
+        say(f"Exported {count(result['rows'], 'row')} of {session!r} to {output} ({fmt}).")
 
 
 def import_(
     ctx: typer.Context,
-    file: Annotated[Path, typer.Argument(help="A file written by `robota-teach export`.")],
+    file: Annotated[Path, typer.Argument(
+        help="A JSON Lines file written by `robota-teach export`.")],
+    as_json: JsonFlag = False,
 ) -> None:
-    """Import an exported session: all of it, or nothing if it conflicts or is malformed."""
+    """Import an exported session: all of it, or nothing if it conflicts or is malformed.
+
+    Example: robota-teach --db other.db import k1.jsonl
+    """
     try:
         text = file.read_text(encoding="utf-8")
     except UnicodeDecodeError:
@@ -160,7 +187,16 @@ def import_(
 
     store = get_store(ctx, create=True)
     info = import_session(store, text.splitlines(), source=str(file))
-    console.print(f"Imported session {info.name!r} ({info.robot}).")
+    if as_json:
+        print_json(info.to_dict())
+        return
+    say(f"Imported session {info.name!r} ({info.robot}).")
+
+
+def export_formats_text() -> str:
+    from robota_teach.app.export import FORMATS
+
+    return one_of(FORMATS)
 
 
 def _event_dict(e: StoredEvent) -> dict[str, Any]:

@@ -15,8 +15,10 @@ from rich.table import Table
 from robota_teach.app.lessons import builtin_lessons, find_lesson, robot_module
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, console, err_console, new_typer, print_json
+from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
+from robota_teach.core.wording import one_of
 from robota_teach.storage.store import EventStore
 
 session_app = new_typer("Create, list and show teaching sessions and recorded runs "
@@ -24,6 +26,52 @@ session_app = new_typer("Create, list and show teaching sessions and recorded ru
 lesson_app = new_typer("List and run built-in or user-written lessons.")
 
 ProgressFn = Callable[[str, int, int], None]
+
+
+def robots_text() -> str:
+    from robota_teach.core.session import ROBOT_KINDS
+
+    return one_of(ROBOT_KINDS)
+
+
+def worlds_text() -> str:
+    """The built-in worlds, for the help of --world (read only when that help is built)."""
+    from robota_teach.sim.khepera.worldfile import builtin_worlds
+
+    return f"a built-in world ({one_of(builtin_worlds())}) or a world .toml file"
+
+
+def arenas_text() -> str:
+    from robota_teach.sim.wheeled.arena import builtin_arenas
+
+    return f"a built-in arena ({one_of(builtin_arenas())}) or an arena .toml file"
+
+
+def presets_text() -> str:
+    from robota_teach.core.drama import DEFAULT_PRESET, PRESETS
+
+    return f"{one_of(PRESETS)} ({DEFAULT_PRESET} is the default)"
+
+
+def lessons_text() -> str:
+    return f"a built-in lesson ({one_of(h.name for h in builtin_lessons())}) or a lesson .toml " \
+           "file"
+
+
+def criterion_help() -> str:
+    from robota_teach.core.khepera.criteria import CRITERIA
+
+    return (f"Khepera: how success is judged: {one_of([*CRITERIA, 'no-collision:N'])} "
+            "(default: the lesson's criterion for the competence it evaluates, else "
+            "goal-without-collision for a task, no-collision for a behaviour).")
+
+
+def trigger_help() -> str:
+    from robota_teach.core.robota.units import MOVES, POSTURES, SWITCHES
+
+    return (f"Robota: what starts the retrieval: key:K (a key number), touch:SWITCH "
+            f"({one_of(SWITCHES)}), show:MOVE ({one_of(MOVES)}) or tilt:POSTURE "
+            f"({one_of(POSTURES)}).")
 
 
 def register(app: typer.Typer) -> None:
@@ -44,20 +92,24 @@ def register(app: typer.Typer) -> None:
 def session_new(
     ctx: typer.Context,
     name: Annotated[str, typer.Argument(help="Name of the new session.")],
-    robot: Annotated[str, typer.Option("--robot", help="khepera, robota or wheeled.")],
+    robot: Annotated[str, typer.Option("--robot", help=f"{robots_text()}.")],
     world: Annotated[
         str | None, typer.Option(
-            "--world", help="Khepera or wheeled: built-in world name or a world file.")
+            "--world", help=f"Khepera: {worlds_text()} (default: obstacle-room); wheeled: "
+                            f"{arenas_text()} (default: hill-arena).")
     ] = None,
     keys: Annotated[int, typer.Option("--keys", min=1, help="Robota: keyboard size.")] = 8,
     seed: Annotated[int, typer.Option("--seed", help="Seed of every random draw.")] = 0,
     drama: Annotated[str | None, typer.Option(
-        "--drama", help="Robota or wheeled: DRAMA preset, paper (equations 1-4 as printed) "
-        "or robust (the reconstruction the lessons need; the default).")] = None,
+        "--drama", metavar="PRESET",
+        help=f"Robota or wheeled: the DRAMA preset: {presets_text()}: paper has "
+             "equations 1-4 as printed, robust the reconstruction the lessons need.")] = None,
+    as_json: JsonFlag = False,
 ) -> None:
     """Start a teaching session for a robot, in a fresh simulated world.
 
-    Example: `robota-teach session new doll --robot robota --drama paper`.
+    Example: robota-teach session new k1 --robot khepera --world obstacle-room --seed 3 (or:
+    robota-teach session new d1 --robot robota --drama paper)
     """
     module = robot_module(robot)
     store = get_store(ctx, create=True)
@@ -71,14 +123,20 @@ def session_new(
         if world is not None:
             raise ValidationError("--world applies to khepera and wheeled sessions only")
         info = module.new_session(store, name, seed, keys, drama or "robust")
+    if as_json:
+        print_json(info.to_dict())
+        return
     preset = info.settings.get("drama_preset")
     network = f", DRAMA {preset}" if preset else ""
-    console.print(f"Session {info.name!r} ({info.robot}, seed {info.seed}{network}) created.")
+    say(f"Session {info.name!r} ({info.robot}, seed {info.seed}{network}) created.")
 
 
 @lesson_app.command("list")
 def lesson_list(as_json: JsonFlag = False) -> None:
-    """List the built-in lessons and the robot each one teaches."""
+    """List the built-in lessons and the robot each one teaches.
+
+    Example: robota-teach lesson list --json
+    """
     lessons = [h.to_dict() for h in builtin_lessons()]
     if as_json:
         print_json(lessons)
@@ -92,14 +150,17 @@ def lesson_list(as_json: JsonFlag = False) -> None:
 @lesson_app.command("run")
 def lesson_run(
     ctx: typer.Context,
-    lesson: Annotated[str, typer.Argument(help="Built-in lesson name or a lesson .toml file.")],
+    lesson: Annotated[str, typer.Argument(help=f"The lesson: {lessons_text()}.")],
     session: Annotated[
         str | None, typer.Option("--session", help="Session name (default: the lesson's).")
     ] = None,
     seed: Annotated[int | None, typer.Option("--seed", help="Override the lesson's seed.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
-    """Teach a lesson with its scripted teacher and print the teaching effort."""
+    """Teach a lesson with its scripted teacher and print the teaching effort.
+
+    Example: robota-teach lesson run scared-of-light --session sol2 --seed 7
+    """
     header = find_lesson(lesson)
     module = robot_module(header.robot)
     store = get_store(ctx, create=True)
@@ -111,38 +172,32 @@ def lesson_run(
     render_effort(report)
 
 
-CRITERION_HELP = (
-    "Khepera: how success is judged: scared-of-light, tidy-up, tidy-up-copper, "
-    "goal-without-collision, no-collision or no-collision:N (default: the lesson's criterion for "
-    "the competence it evaluates, else goal-without-collision for a task, no-collision for a "
-    "behaviour).")
-
-
 def run(
     ctx: typer.Context,
     session: Annotated[str, typer.Argument(help="A teaching session.")],
     competence: Annotated[
         str | None, typer.Argument(help="Khepera: competence to run (default: top behaviour).")
     ] = None,
-    world: Annotated[str | None, typer.Option("--world", help="Khepera: world to run in.")] = None,
+    world: Annotated[str | None, typer.Option(
+        "--world", help=f"Khepera: the world to run in, {worlds_text()} (default: the "
+                        "session's).")] = None,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the run's world.")] = 0,
     steps: Annotated[int | None, typer.Option(
         "--steps", min=1, max=MAX_STEPS,
         help=f"Khepera: step budget, at most {MAX_STEPS:,} (default: the lesson's, else 400; "
              "3 times that with --continuous).")] = None,
-    criterion: Annotated[str | None, typer.Option("--criterion", help=CRITERION_HELP)] = None,
+    criterion: Annotated[str | None, typer.Option("--criterion", help=criterion_help())] = None,
     continuous: Annotated[bool, typer.Option(
         "--continuous", help="Khepera: run the primitives continuously (no stop after each), as "
                              "after training in the paper.")] = False,
-    trigger: Annotated[
-        str | None, typer.Option("--trigger", help="Robota: key:K, touch:SWITCH or show:MOVE.")
-    ] = None,
+    trigger: Annotated[str | None, typer.Option("--trigger", help=trigger_help())] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Draw the run to a PNG.")] = None,
     as_json: JsonFlag = False,
 ) -> None:
     """Execute what a session learned, recording the run as its own stream of events.
 
-    Example: robota-teach run scared-of-light --seed 4 --continuous --plot run.png
+    Example: robota-teach run scared-of-light --seed 4 --continuous --plot run.png (a Robota
+    session: robota-teach run d1 --trigger key:2)
     """
     store, robot, module = _session_robot(ctx, session)
     if robot == "khepera":
@@ -176,7 +231,7 @@ def evaluate(
         "--trials", min=1, max=MAX_TRIALS,
         help=f"Khepera: random worlds, at most {MAX_TRIALS:,}.")] = 50,
     seed: Annotated[int, typer.Option("--seed", help="Seed of the random worlds.")] = 0,
-    criterion: Annotated[str | None, typer.Option("--criterion", help=CRITERION_HELP)] = None,
+    criterion: Annotated[str | None, typer.Option("--criterion", help=criterion_help())] = None,
     steps: Annotated[int | None, typer.Option(
         "--steps", min=1, max=MAX_STEPS,
         help=f"Khepera: step budget per trial, at most {MAX_STEPS:,} (default: the lesson's, "
@@ -189,8 +244,8 @@ def evaluate(
         help="Khepera: trials run in parallel by joblib; the results are identical to --jobs 1.")]
     = 1,
     world: Annotated[str | None, typer.Option(
-        "--world", help="Khepera: world the trials are random variants of (default: the "
-                        "lesson's, else the session's).")] = None,
+        "--world", help=f"Khepera: the world the trials are random variants of, {worlds_text()} "
+                        "(default: the lesson's, else the session's).")] = None,
     keep: Annotated[bool, typer.Option(
         "--keep", help="Khepera: store every trial as a run session with its trajectory.")]
     = False,
@@ -198,9 +253,9 @@ def evaluate(
 ) -> None:
     """Measure what a session learned: success rate over trials.
 
-    Example: robota-teach evaluate scared-of-light --trials 50 --seed 100 --jobs 2
-    (with --keep every trial is stored; plot scared-of-light.run1 -o trial0.png draws the
-    first).
+    With --keep every trial is stored as a run, which `plot` draws again.
+
+    Example: robota-teach evaluate scared-of-light --trials 20 --seed 100 --jobs 2
     """
     store, robot, module = _session_robot(ctx, session)
     if robot == "khepera":
@@ -250,7 +305,8 @@ def trial_bar(label: str) -> Iterator[Callable[[int, int], None]]:
 
 def plot(
     ctx: typer.Context,
-    run: Annotated[str, typer.Argument(help="A recorded run, such as SESSION.run1.")],
+    run: Annotated[str, typer.Argument(
+        help="A recorded run, such as SESSION.run1 (`sessions list` shows them).")],
     output: Annotated[Path, typer.Option("-o", "--output", help="Image file to write (PNG).")],
     as_json: JsonFlag = False,
 ) -> None:

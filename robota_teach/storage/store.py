@@ -26,6 +26,7 @@ from robota_teach.core.errors import (
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
 from robota_teach.core.session import ROBOT_KINDS, SessionStarted, check_session_name
 from robota_teach.core.validation import check_payload
+from robota_teach.core.wording import unknown
 from robota_teach.storage import schema
 from robota_teach.storage.database import describe, open_engine, write_transaction
 
@@ -175,8 +176,7 @@ class EventStore:
         """Register a session and append its ``SessionStarted`` (plus ``first_events``)."""
         check_session_name(name)
         if robot not in ROBOT_KINDS:
-            kinds = ", ".join(ROBOT_KINDS)
-            raise ValidationError(f"unknown robot {robot!r}; choose one of {kinds}")
+            raise ValidationError(unknown("robot", robot, ROBOT_KINDS))
         settings = dict(settings or {})
         started = SessionStarted(name, robot, seed, kind, parent, settings)
         try:

@@ -35,6 +35,7 @@ from robota_teach.core.events import (
 from robota_teach.core.retraction import BOOKKEEPING_TYPES, Retractions, check_stream
 from robota_teach.core.session import SessionStarted
 from robota_teach.core.validation import check_payload
+from robota_teach.core.wording import count as count_of
 from robota_teach.storage.store import EventStore, RawEvent, SessionInfo
 
 FORMAT_NAME = "robota-teach-export"
@@ -219,8 +220,8 @@ def _parse_header(line: str, lineno: int, source: str) -> tuple[SessionInfo, int
         raise ValidationError(f"{source} is not a robota-teach export (no format header)")
     if header.get("left_out"):
         raise ValidationError(
-            f"{source} leaves out {header['left_out']} retracted event(s), so it cannot become a "
-            "session; export it with --include-retracted to copy the whole session"
+            f"{source} leaves out {count_of(header['left_out'], 'retracted event')}, so it "
+            "cannot become a session; export it with --include-retracted to copy the whole session"
         )
     version = header.get("format_version")
     if version.__class__ is not int or not 1 <= version <= FORMAT_VERSION:

@@ -20,6 +20,7 @@ from robota_teach.app.export.rows import (
     step_rows,
 )
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import unknown
 from robota_teach.storage.store import EventStore
 from robota_teach.storage.transfer import export_lines
 
@@ -62,8 +63,7 @@ def export_session(store: EventStore, session: str, fmt: str, out: Path,
                    include_retracted: bool = False) -> dict[str, Any]:
     """Write ``session`` to ``out`` in format ``fmt`` (a directory for ``lerobot``)."""
     if fmt not in FORMATS:
-        raise ValidationError(f"unknown export format {fmt!r}; choose one of "
-                              f"{', '.join(FORMATS)}")
+        raise ValidationError(unknown("export format", fmt, FORMATS))
     robot = store.get_session(session).robot
     out = Path(out)
     if fmt != "lerobot" and out.is_dir():

@@ -43,7 +43,8 @@ def check_document(data: Any) -> None:
         raise ValidationError("DRAMA knowledge must be a JSON object")
     unknown = sorted(str(k) for k in set(data) - set(FIELDS))
     if unknown:
-        raise ValidationError(f"unknown field(s) in DRAMA knowledge: {', '.join(unknown)}")
+        word = "field" if len(unknown) == 1 else "fields"
+        raise ValidationError(f"unknown {word} in DRAMA knowledge: {', '.join(unknown)}")
     units = data.get("units", ())
     if not isinstance(units, list | tuple) or not all(isinstance(u, str) for u in units):
         raise ValidationError("DRAMA knowledge: units must be a list of unit names")

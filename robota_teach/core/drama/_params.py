@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass, fields, replace
 from typing import Any, NamedTuple
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import unknown
 
 # The named deviations, in the order docs/drama.md and the ablation table list them.
 DEVIATIONS: tuple[str, ...] = (
@@ -164,8 +165,7 @@ class DramaParams:
     def preset(cls, name: str, overrides: dict[str, Any] | None = None) -> DramaParams:
         """The ``paper`` or ``robust`` preset, with optional field overrides."""
         if name not in PRESETS:
-            raise ValidationError(
-                f"unknown DRAMA preset {name!r}: valid presets are {', '.join(PRESETS)}")
+            raise ValidationError(unknown("DRAMA preset", name, PRESETS))
         base = cls() if name == "robust" else cls(
             e=PAPER_E, fixed_cf=PAPER_FIXED_CF, **{d: False for d in DEVIATIONS})
         return replace(base, **_known(overrides or {}))
@@ -201,7 +201,8 @@ def _known(data: dict[str, Any]) -> dict[str, Any]:
     known = {f.name for f in fields(DramaParams)}
     unknown = sorted(str(k) for k in set(data) - known)
     if unknown:
-        raise ValidationError(f"unknown DRAMA parameter(s): {', '.join(unknown)}")
+        words = "parameter" if len(unknown) == 1 else "parameters"
+        raise ValidationError(f"unknown DRAMA {words}: {', '.join(unknown)}")
     return dict(data)
 
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.events import LEVELS
+from robota_teach.core.wording import unknown
 
 PRIMITIVES: tuple[str, ...] = (
     "forward",
@@ -56,7 +57,7 @@ def check_label(label: str) -> None:
 
 def check_level(level: str) -> None:
     if level not in LEVELS:
-        raise ValidationError(f"unknown level {level!r}; expected one of {', '.join(LEVELS)}")
+        raise ValidationError(unknown("level", level, LEVELS))
 
 
 def check_state(state: tuple[float, ...]) -> None:

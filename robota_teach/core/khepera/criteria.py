@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.ground_truth import GroundTruth
 from robota_teach.core.khepera.limits import MAX_STEPS
+from robota_teach.core.wording import count, unknown
 
 MIN_SPEED_CM_S = 1.0
 """Scared of Light: net travel in the right direction, in cm per second spent in a lamp state:
@@ -82,7 +83,7 @@ def scared_of_light(truth: GroundTruth, steps: int = 0) -> Verdict:
             failures.append(f"with the lamp {word} it moved {wrong:.1f} cm the wrong way "
                             f"against {right:.1f} cm {way}")
     if truth.collisions:
-        failures.insert(0, f"{truth.collisions} collision(s)")
+        failures.insert(0, count(truth.collisions, "collision"))
     if judged == 0:
         failures.append(f"no lamp state lasted {MIN_STATE_SECONDS:g} s")
     if failures:
@@ -140,7 +141,7 @@ def tidy_up_copper(truth: GroundTruth, steps: int = 0) -> Verdict:
 def goal_without_collision(truth: GroundTruth, steps: int = 0) -> Verdict:
     measures = {"collisions": float(truth.collisions), "steps": float(len(truth.steps))}
     if truth.collisions:
-        return Verdict(False, f"{truth.collisions} collision(s)", measures)
+        return Verdict(False, count(truth.collisions, "collision"), measures)
     if truth.outcome != "goal":
         return Verdict(False, f"ended by {truth.outcome!r}, not at the goal", measures)
     return Verdict(True, "reached the goal without a collision", measures)
@@ -153,10 +154,11 @@ def no_collision(truth: GroundTruth, steps: int) -> Verdict:
     bumps = sum(1 for s in first if s.bumped)
     measures = {"collisions": float(bumps), "steps": float(len(first))}
     if bumps:
-        return Verdict(False, f"{bumps} collision(s) in the first {len(first)} steps", measures)
+        return Verdict(False, f"{count(bumps, 'collision')} in the first "
+                              f"{count(len(first), 'step')}", measures)
     if truth.outcome == "stalled":
         return Verdict(False, "stalled: stopped executing primitives", measures)
-    return Verdict(True, f"no collision in {len(first)} steps", measures)
+    return Verdict(True, f"no collision in {count(len(first), 'step')}", measures)
 
 
 CRITERIA: dict[str, Criterion] = {c.name: c for c in (
@@ -194,8 +196,7 @@ def parse_criterion(text: str) -> CriterionChoice:
     """``NAME`` or ``no-collision:N``; unknown names list the known ones."""
     name, sep, arg = text.partition(":")
     if name not in CRITERIA:
-        raise ValidationError(f"unknown criterion {text!r}; built-in criteria: "
-                              f"{', '.join(CRITERIA)}")
+        raise ValidationError(unknown("criterion", text, CRITERIA, "criteria"))
     if not sep:
         return CriterionChoice(CRITERIA[name])
     if name != "no-collision":

@@ -35,6 +35,7 @@ from robota_teach.core.khepera.events import (
     ScaffoldChanged,
 )
 from robota_teach.core.knn import MemoryTable
+from robota_teach.core.wording import unknown
 
 
 class Hierarchy:
@@ -197,9 +198,7 @@ class Hierarchy:
 
     def _check_action(self, label: str, action: str) -> None:
         if not self.is_action(action):
-            raise ValidationError(
-                f"unknown action {action!r}; valid actions: {', '.join(self.actions())}"
-            )
+            raise ValidationError(unknown("action", action, self.actions()))
         if action == label or self.uses_transitively(action, label):
             raise ValidationError(f"{action!r} uses {label!r}: a competence cannot use itself")
 

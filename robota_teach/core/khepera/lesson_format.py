@@ -257,7 +257,8 @@ class _Parser:
             allowed = spec[key]
             if isinstance(allowed, tuple):
                 if value not in allowed:
-                    self.fail("teach", key, f"must be one of {list(allowed)}, got {value!r}", i)
+                    valid = ", ".join(map(str, allowed))
+                    self.fail("teach", key, f"must be one of {valid}, got {value!r}", i)
                 continue
             if allowed is str and isinstance(value, str) and value.startswith("@"):
                 continue

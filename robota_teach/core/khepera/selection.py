@@ -19,6 +19,7 @@ from typing import Any, Protocol
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.competences import GOAL_LABEL, PRIMITIVES
 from robota_teach.core.khepera.hierarchy import Hierarchy
+from robota_teach.core.wording import unknown
 
 TASK_STEP_CAP = 150
 """Most primitives one task invocation may run before it is stopped and reported as capped."""
@@ -103,9 +104,7 @@ class Executor:
         selections stopped executing primitives, "settled" when ``should_stop`` said so.
         """
         if not self.hierarchy.is_action(action):
-            raise ValidationError(
-                f"unknown action {action!r}; valid actions: {', '.join(self.hierarchy.actions())}"
-            )
+            raise ValidationError(unknown("action", action, self.hierarchy.actions()))
         try:
             self._do(action, (), self.continuous)
             level = self.hierarchy.competences.get(action)

@@ -91,7 +91,7 @@ class MemoryTable:
         if not names or not all(isinstance(name, str) and name for name in names):
             raise ValidationError("a memory table needs one or more non-empty feature names")
         if len(set(names)) != len(names):
-            raise ValidationError(f"duplicate feature names in {list(names)}")
+            raise ValidationError(f"duplicate feature names in {', '.join(names)}")
         self._names = names
         self._k = _check_k(k)
         self._data = np.empty((16, len(names)), dtype=float)

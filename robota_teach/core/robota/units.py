@@ -17,6 +17,7 @@ lists the fixed detector -> motor connections the network starts with.
 from __future__ import annotations
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import unknown
 
 IR_DETECTORS = ("chest_left", "chest_right", "glasses_left", "glasses_right")
 SWITCHES = ("foot_left", "foot_right", "hand_left", "hand_right", "mouth")
@@ -102,8 +103,7 @@ def check_key(key: object, keys: int) -> int:
 def check_switch(switch: str) -> str:
     name = switch.replace("-", "_")
     if name not in SWITCHES:
-        valid = ", ".join(SWITCHES)
-        raise ValidationError(f"unknown switch {switch!r}: valid switches are {valid}")
+        raise ValidationError(unknown("switch", switch, SWITCHES, "switches"))
     return name
 
 
@@ -111,22 +111,19 @@ def check_move(move: str) -> str:
     """A demonstrator movement; ``hand_left`` is accepted for ``hand-left``."""
     name = move.replace("_", "-")
     if name not in MOVES:
-        raise ValidationError(f"unknown movement {move!r}: valid movements are {', '.join(MOVES)}")
+        raise ValidationError(unknown("movement", move, MOVES))
     return name
 
 
 def check_modality(name: str) -> str:
     if name not in MODALITIES:
-        raise ValidationError(
-            f"unknown modality {name!r}: valid modalities are {', '.join(MODALITIES)}"
-        )
+        raise ValidationError(unknown("modality", name, MODALITIES, "modalities"))
     return name
 
 
 def check_posture(posture: str) -> str:
     if posture not in POSTURES:
-        valid = ", ".join(POSTURES)
-        raise ValidationError(f"unknown posture {posture!r}: valid postures are {valid}")
+        raise ValidationError(unknown("posture", posture, POSTURES))
     return posture
 
 

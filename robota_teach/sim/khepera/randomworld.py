@@ -35,8 +35,9 @@ def random_world(template: WorldSpec | str, rng: np.random.Generator,
     """
     unknown = set(options) - set(_OPTIONS)
     if unknown:
-        raise ValidationError(f"unknown random_world option(s) {sorted(unknown)}; valid: "
-                              f"{sorted(_OPTIONS)}")
+        word = "option" if len(unknown) == 1 else "options"
+        raise ValidationError(f"unknown random_world {word} {', '.join(sorted(unknown))}; "
+                              f"valid options are {', '.join(sorted(_OPTIONS))}")
     opt = {**_OPTIONS, **options}
     spec = load_world(template) if isinstance(template, str) else template
     placer = _Placer(spec, rng, float(opt["clearance"]))

@@ -147,7 +147,8 @@ class ScaffoldMixin:
     def place_object(self, obj: WorldObject, in_gripper: bool = False) -> None:
         """Put an object on the floor (or into the closed gripper); an existing id is moved."""
         if obj.material not in MATERIALS:
-            raise ValidationError(f"object {obj.id!r}: material must be one of {MATERIALS}")
+            raise ValidationError(f"object {obj.id!r}: material must be one of "
+                                  f"{', '.join(MATERIALS)}")
         if in_gripper:
             if self._carried is not None and self._carried[0] != obj.id:
                 raise ValidationError(f"the gripper already holds {self._carried[0]!r}")
@@ -209,7 +210,7 @@ class ScaffoldMixin:
     def place_container(self, container: Container) -> None:
         """Put a container in the world, or move it (with its contents) if already there."""
         if container.name not in CONTAINER_NAMES:
-            raise ValidationError(f"container name must be one of {CONTAINER_NAMES}")
+            raise ValidationError(f"container name must be one of {', '.join(CONTAINER_NAMES)}")
         if not container.barcode or any(b < 1 for b in container.barcode):
             raise ValidationError(f"container {container.name!r}: bad barcode")
         self._check_inside(container.x, container.y, 0.0, f"container {container.name!r}")

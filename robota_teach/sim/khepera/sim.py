@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import unknown
 from robota_teach.sim.khepera import body as B
 from robota_teach.sim.khepera.camera import CameraFrame, camera
 from robota_teach.sim.khepera.perception import PRIMITIVES, state_features
@@ -69,8 +70,7 @@ class KheperaSim(ScaffoldMixin, CheckpointMixin):
              ) -> tuple[np.ndarray, dict[str, Any]]:
         """Run one Table 2 primitive (see docs/khepera-sim.md for durations and semantics)."""
         if primitive not in _VALID:
-            raise ValidationError(f"unknown primitive {primitive!r}; valid primitives: "
-                                  f"{', '.join(PRIMITIVES)}")
+            raise ValidationError(unknown("primitive", primitive, PRIMITIVES))
         self._reserve_noise()
         grasped = dropped = None
         if primitive in _MOTIONS:

@@ -132,7 +132,8 @@ def parse_spec(d: Mapping[str, Any]) -> WorldSpec:
         raise FieldError((), "a world must be a table/dict")
     for key in d:
         if key not in _TOP_KEYS:
-            raise FieldError((str(key),), f"unknown key (expected one of {sorted(_TOP_KEYS)})")
+            raise FieldError((str(key),),
+                             f"unknown key (expected one of {', '.join(sorted(_TOP_KEYS))})")
     arena = _table(d, ("arena",))
     width = _number(arena, ("arena", "width"), positive=True)
     height = _number(arena, ("arena", "height"), positive=True)
@@ -194,7 +195,8 @@ def _parse_object(t: Any, i: int, width: float, height: float) -> WorldObject:
     oid = _string(t, (*p, "id"))
     material = _string(t, (*p, "material"))
     if material not in MATERIALS:
-        raise FieldError((*p, "material"), f"must be one of {MATERIALS}, got {material!r}")
+        raise FieldError((*p, "material"),
+                         f"must be one of {', '.join(MATERIALS)}, got {material!r}")
     return WorldObject(oid, material, _coord(t, (*p, "x"), width), _coord(t, (*p, "y"), height))
 
 
@@ -204,7 +206,7 @@ def _parse_container(t: Any, i: int, width: float, height: float) -> Container:
     _keys(t, p, {"name", "x", "y", "barcode"})
     name = _string(t, (*p, "name"))
     if name not in CONTAINER_NAMES:
-        raise FieldError((*p, "name"), f"must be one of {CONTAINER_NAMES}, got {name!r}")
+        raise FieldError((*p, "name"), f"must be one of {', '.join(CONTAINER_NAMES)}, got {name!r}")
     code = t.get("barcode", DEFAULT_BARCODES[name])
     if (isinstance(code, str) or not isinstance(code, Sequence) or not code
             or not all(isinstance(b, int) and not isinstance(b, bool) and 1 <= b <= 5
@@ -259,7 +261,8 @@ def _array(d: Mapping[str, Any], key: str) -> Sequence[Any]:
 def _keys(t: Mapping[str, Any], path: tuple[str | int, ...], allowed: set[str]) -> None:
     for key in t:
         if key not in allowed:
-            raise FieldError((*path, str(key)), f"unknown key (expected one of {sorted(allowed)})")
+            raise FieldError((*path, str(key)),
+                             f"unknown key (expected one of {', '.join(sorted(allowed))})")
 
 
 def _number(t: Mapping[str, Any], path: tuple[str | int, ...], positive: bool = False,
