@@ -33,15 +33,18 @@ def tables() -> dict[str, Sequence[str]]:
     from robota_teach.core.khepera.events import LEVELS
     from robota_teach.core.robota.units import MODALITIES, MOVES, POSTURES, SWITCHES
     from robota_teach.core.session import ROBOT_KINDS
+    from robota_teach.core.wheeled.units import MOTORS
     from robota_teach.sim.khepera.world import CONTAINER_NAMES, MATERIALS
     from robota_teach.sim.khepera.worldfile import builtin_worlds
+    from robota_teach.sim.wheeled.arena import builtin_arenas
 
     return {"robots": ROBOT_KINDS, "worlds": builtin_worlds(), "presets": PRESETS,
             "lessons": [h.name for h in builtin_lessons()], "primitives": PRIMITIVES,
             "levels": LEVELS, "scaffolds": tuple(SCAFFOLD_ALIASES), "materials": MATERIALS,
             "containers": CONTAINER_NAMES, "switches": SWITCHES, "moves": MOVES,
             "postures": POSTURES, "modalities": MODALITIES, "formats": FORMATS,
-            "criteria": tuple(CRITERIA), "features": STATE_FEATURES, "fills": FILLS}
+            "criteria": tuple(CRITERIA), "features": STATE_FEATURES, "fills": FILLS,
+            "arenas": builtin_arenas(), "drives": MOTORS}
 
 
 TABLES = tables()
@@ -55,6 +58,12 @@ def khepera(db: Path, name: str = "k", world: str = "empty") -> str:
 def robota(db: Path, name: str = "r") -> str:
     assert_ok(db, "session", "new", name, "--robot", "robota")
     return name
+
+
+def wheeled(db: Path, arena: str | None = None) -> str:
+    assert_ok(db, "session", "new", "w", "--robot", "wheeled", *(["--world", arena] if arena
+                                                                   else []))
+    return "w"
 
 
 def learning(db: Path) -> str:
@@ -111,7 +120,7 @@ class Case:
         return [*TABLES[self.table], *self.extra]
 
     def __str__(self) -> str:
-        return f"{self.command} {self.param}"
+        return f"{self.command} {self.param} ({self.table})"
 
 
 def _error(db: Path, *args: str) -> str:
@@ -133,6 +142,10 @@ CASES = [
          lambda db, v: assert_ok(db, "evaluate", taught(db), "T", "--world", v, "--trials", "1",
                                  "--steps", "3"),
          lambda db: _error(db, "evaluate", taught(db), "T", "--world", "moon", "--trials", "1")),
+    Case("session new", "world", "arenas", lambda db, v: wheeled(db, v),
+         lambda db: _error(db, "session", "new", "s", "--robot", "wheeled", "--world", "moon")),
+    Case("drive", "command", "drives", lambda db, v: assert_ok(db, "drive", wheeled(db), v),
+         lambda db: _error(db, "drive", wheeled(db), "fly")),
     Case("session new", "drama", "presets",
          lambda db, v: assert_ok(db, "session", "new", "s", "--robot", "robota", "--drama", v),
          lambda db: _error(db, "session", "new", "s", "--robot", "robota", "--drama", "x")),

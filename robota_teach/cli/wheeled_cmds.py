@@ -14,10 +14,18 @@ import typer
 
 from robota_teach.cli.context import get_store
 from robota_teach.cli.framework import JsonFlag, console, print_json
+from robota_teach.core.wheeled.units import MAX_WAIT, MOTORS
+from robota_teach.core.wording import count, one_of
 
 SessionArg = Annotated[str, typer.Argument(help="A wheeled teaching session.")]
 TicksOption = Annotated[int, typer.Option(
-    "--ticks", min=1, help="Ticks of 100 ms to let pass afterwards.")]
+    "--ticks", min=1, help=f"Ticks of 100 ms to let pass afterwards (at most {MAX_WAIT}).")]
+
+
+def default_words() -> str:
+    from robota_teach.core.wheeled.vocabulary import DEFAULT_WORDS
+
+    return one_of(word for word, _, _ in DEFAULT_WORDS)
 
 
 def register(app: typer.Typer) -> None:
@@ -35,8 +43,8 @@ def report(result: dict[str, Any], as_json: bool, what: str) -> None:
     if as_json:
         print_json(result)
         return
-    console.print(f"{what}: {result['events']} event(s) recorded in {result['session']!r}; "
-                  f"now at tick {result['clock']}.")
+    console.print(f"{what}: {count(result['events'], 'event')} recorded in "
+                  f"{result['session']!r}; now at tick {result['clock']}.", highlight=False)
     for word in result["heard"]:
         fault = f" ({word['fault']})" if word["fault"] else ""
         console.print(f"  tick {word['tick']:>7}  heard {word['word']!r} = {word['bits']}"
@@ -54,7 +62,8 @@ def report(result: dict[str, Any], as_json: bool, what: str) -> None:
 
 def radio(ctx: typer.Context, session: SessionArg,
           word: Annotated[str, typer.Argument(
-              help="A word of the session's vocabulary (its name or its bit-string).")],
+              help="A word of the session's vocabulary, by name or bit-string (`session new` "
+                   f"gives a session these words: {default_words()}).")],
           ticks: TicksOption = 1, as_json: JsonFlag = False) -> None:
     """Say WORD over the radio: the learner hears it; an action word also drives the teacher.
 
@@ -65,7 +74,7 @@ def radio(ctx: typer.Context, session: SessionArg,
 
 def drive(ctx: typer.Context, session: SessionArg,
           command: Annotated[str, typer.Argument(
-              help="move, turn_left, turn_right, stop or back.")],
+              help=f"{one_of(MOTORS)} (turn-left works too).")],
           ticks: TicksOption = 1, as_json: JsonFlag = False) -> None:
     """Drive the teacher robot without a word; the learner follows it.
 

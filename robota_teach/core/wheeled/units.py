@@ -21,6 +21,7 @@ The predefined knowledge (following and obstacle avoidance) is fixed connections
 from __future__ import annotations
 
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.wording import unknown
 
 TICK_MS = 100  # one tick of the sensors, the motors and the networks, in ms of robot time
 
@@ -71,9 +72,7 @@ def sensor_units() -> list[str]:
 
 def check_motor(command: str) -> str:
     if command not in MOTORS:
-        raise ValidationError(
-            f"unknown drive command {command!r}: valid commands are {', '.join(MOTORS)}"
-        )
+        raise ValidationError(unknown("drive command", command, MOTORS))
     return command
 
 
