@@ -85,3 +85,13 @@ def test_status_refuses_what_is_not_a_teaching_session(db_path: Path) -> None:
     ok(db_path, "run", "d", "--trigger", "key:1")
     run = cli(db_path, "status", "d.run1")
     assert run.exit_code == 1 and "recorded run" in run.stderr
+
+
+def test_status_prints_each_event_whole_when_piped(db_path: Path) -> None:
+    ok(db_path, "session", "new", "k", "--robot", "khepera", "--world", "obstacle-room")
+    line = ok(db_path, "status", "k").splitlines()[-1]
+    assert line.startswith('        1  SessionStarted         tick      0  name="k" '
+                           'robot="khepera" seed=0 kind="teaching" parent=null settings=')
+    assert line.endswith(',"world_name":"obstacle-room"}') and "…" not in line
+    data = json.loads(ok(db_path, "status", "k", "--json"))
+    assert data["last_events"][0]["summary"] == line.split("tick      0  ")[1]

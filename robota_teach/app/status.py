@@ -17,7 +17,6 @@ from robota_teach.storage.store import EventStore
 
 LAST_EVENTS = 10
 TIMELINE_TICKS = 400  # the doll's last 20 s, for --plot
-SHOWN_VALUE = 48  # characters of one payload field in an event's summary
 
 
 def status(store: EventStore, session: str, last: int = LAST_EVENTS,
@@ -47,14 +46,13 @@ def describe(stored: StoredEvent) -> dict[str, Any]:
 
 
 def summary(payload: dict[str, Any]) -> str:
-    """``key=value`` for each payload field but the state vector, long values cut short."""
+    """``key=value`` for each payload field but the state vector, every value whole (a
+    terminal may cut the line; JSON and pipes get it all)."""
     parts = []
     for key, value in payload.items():
         if key == "state":
             continue
         text = json.dumps(value, separators=(",", ":"), sort_keys=True, ensure_ascii=False)
-        if len(text) > SHOWN_VALUE:
-            text = text[:SHOWN_VALUE - 1] + "…"
         parts.append(f"{key}={text}")
     return " ".join(parts)
 

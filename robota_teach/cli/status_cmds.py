@@ -8,9 +8,12 @@ from typing import Annotated, Any
 import typer
 
 from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import JsonFlag, print_json
+from robota_teach.cli.framework import JsonFlag, print_json, shorten
 from robota_teach.cli.render import pose_text, say
 from robota_teach.core.wording import count
+
+SUMMARY_WIDTH = 160
+"""On a terminal an event's line is cut to this many characters; piped, it is whole."""
 
 
 def register(app: typer.Typer) -> None:
@@ -44,7 +47,8 @@ def status(
     if view["last_events"]:
         say("last events:")
         for e in view["last_events"]:
-            say(f"  {e['position']:>7}  {e['type']:<22} tick {e['tick']:>6}  {e['summary']}")
+            say(shorten(f"  {e['position']:>7}  {e['type']:<22} tick {e['tick']:>6}  "
+                        f"{e['summary']}", SUMMARY_WIDTH))
     for note in view["notes"]:
         say(f"note: {note}")
     if "plot" in view:
