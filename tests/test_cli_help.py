@@ -11,7 +11,7 @@ from typing import Any
 import pytest
 from typer.main import get_command
 
-from robota_teach.cli.main import app
+from robota_teach.cli.main import ALIASES, COMMANDS, app
 from tests.cli_helpers import runner
 
 ROOT = get_command(app)
@@ -117,3 +117,44 @@ def test_help_never_breaks_a_hyphenated_value_across_lines() -> None:
     for path in ("run", "evaluate", "session new", "scaffold", "lesson run"):
         for line in help_of(path).splitlines():
             assert not line.endswith("-"), (path, line)
+
+
+def _groups() -> dict[str, Any]:
+    """The root (``""``) and every group, by path."""
+    found = {"": ROOT}
+    for name in COMMANDS:
+        command = ROOT.get_command(None, name)
+        if hasattr(command, "list_commands"):
+            found[name] = command
+    return found
+
+
+GROUPS = _groups()
+
+
+def test_the_walk_reaches_every_command_of_the_lazy_table() -> None:
+    walked = {path.split()[0] for path in LEAVES}
+    listed = {name for name, entry in COMMANDS.items() if entry.listed}
+    assert walked == listed, "a command of the table the help tests never see"
+    for alias in set(COMMANDS) - listed:  # another name: the same commands, the same help
+        target = next(n for n in listed if COMMANDS[n].help == COMMANDS[alias].help)
+        assert GROUPS[alias].list_commands(None) == GROUPS[target].list_commands(None)
+        assert help_of(alias).replace(f"robota-teach {alias} ", f"robota-teach {target} ") == \
+            help_of(target)
+
+
+@pytest.mark.parametrize("path", sorted(p for p in GROUPS if p not in ALIASES))
+def test_every_group_shows_an_example_that_parses(path: str) -> None:
+    examples = examples_of(GROUPS[path])
+    assert examples, "no example invocation"
+    reached = [parse(args) for args in examples]
+    assert all(p.startswith(path) for p in reached), reached
+    assert all(p in LEAVES for p in reached)
+
+
+@pytest.mark.parametrize("path", sorted(GROUPS))
+def test_a_group_help_names_its_commands_without_reprs(path: str) -> None:
+    shown = runner.invoke(app, [*path.split(), "--help"], prog_name="robota-teach").stdout
+    for python_style in ("{", "<str>", "list[", "None", "…"):
+        assert python_style not in shown, (python_style, shown)
+    assert not [line for line in shown.splitlines()[1:] if line.endswith("...")], "cut short"

@@ -66,7 +66,8 @@ def test_a_mould_loads_what_moulding_needs_and_not_the_rest(db_path) -> None:  #
 
 def test_help_lists_every_command_and_a_typo_gets_a_suggestion(tmp_path) -> None:  # type: ignore[no-untyped-def]
     listed = cli(tmp_path / "x.db", "--help").stdout
-    assert all(f"  {name} " in listed for name in COMMANDS)
+    assert all(f"  {name} " in listed for name, entry in COMMANDS.items() if entry.listed)
+    assert "  sessions " not in listed  # another name of `session`, said in its row
     wrong = cli(tmp_path / "x.db", "mouldd", "k1")
     assert wrong.exit_code == 2 and "Did you mean 'mould'?" in wrong.stderr
 

@@ -175,6 +175,22 @@ class CommandGroup(TyperGroup):
             _prepare_command(command)
         return command
 
+    def command_rows(self, ctx: Any) -> list[tuple[str, str]]:
+        """Each listed command and the first paragraph of its help, whole."""
+        rows = []
+        for name in self.list_commands(ctx):
+            command = self.get_command(ctx, name)
+            if command is not None and not command.hidden:
+                rows.append((name, command.get_short_help_str(limit=10_000)))
+        return rows
+
+    def format_commands(self, ctx: Any, formatter: Any) -> None:
+        """The commands as ``--help`` lists them: wrapped to the width, never cut short."""
+        rows = self.command_rows(ctx)
+        if rows:
+            with formatter.section("Commands"):
+                formatter.write_dl(rows)
+
     def invoke(self, ctx: Any) -> Any:
         if JSON_META not in ctx.meta:
             ctx.meta[JSON_META] = _json_requested(ctx)

@@ -15,7 +15,6 @@ from typing import Any, ClassVar, NamedTuple
 
 import typer
 from typer._click.exceptions import UsageError
-from typer._click.utils import make_default_short_help
 
 from robota_teach.cli.framework import CommandGroup, new_typer
 from robota_teach.cli.quick_params import speed_up
@@ -23,7 +22,8 @@ from robota_teach.cli.quick_params import speed_up
 
 class LazyCommand(NamedTuple):
     module: str  # the module whose ``register(app)`` defines the command
-    help: str  # the first paragraph of its help, as the group's --help lists it
+    help: str  # the first paragraph of its help, as the group's --help lists it (whole)
+    listed: bool = True  # False for another name of a listed command
 
 
 class LazyGroup(CommandGroup):
@@ -56,20 +56,17 @@ class LazyGroup(CommandGroup):
                                + ", ".join(repr(m) for m in matches) + "?")
             raise
 
-    def format_commands(self, ctx: Any, formatter: Any) -> None:
-        names = self.list_commands(ctx)
-        if not names:
-            return
-        limit = formatter.width - 6 - max(len(name) for name in names)
+    def command_rows(self, ctx: Any) -> list[tuple[str, str]]:
+        """The table's commands (without building them) and any others registered."""
         rows = []
-        for name in names:
+        for name in self.list_commands(ctx):
             entry = self.table.get(name)
             if entry is not None:
-                rows.append((name, make_default_short_help(entry.help, limit)))
+                if entry.listed:
+                    rows.append((name, entry.help))
             elif not self.commands[name].hidden:
-                rows.append((name, self.commands[name].get_short_help_str(limit)))
-        with formatter.section("Commands"):
-            formatter.write_dl(rows)
+                rows.append((name, self.commands[name].get_short_help_str(limit=10_000)))
+        return rows
 
 
 _HOLDERS: dict[str, typer.Typer] = {}

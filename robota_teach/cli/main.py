@@ -70,15 +70,18 @@ _TABLE = (
     ("session", "teach_cmds",
      "Create, list and show teaching sessions and recorded runs (`sessions` is the same group)."),
     ("lesson", "teach_cmds", "List and run built-in or user-written lessons."),
-    ("drama", "robota_cmds", "Inspect and edit a Robota or wheeled session's DRAMA network."),
+    ("drama", "robota_cmds",
+     "Show, diff, erase, export and load a Robota or wheeled session's DRAMA network."),
     ("episodes", "episodes_cmds",
      "List a teaching session's episodes, and drop or restore them by number."),
     ("memory", "memory_cmds", "Show, query, diff, export, import and classify kNN memory tables."),
     ("sessions", "teach_cmds",
      "Create, list and show teaching sessions and recorded runs (`sessions` is the same group)."),
-    ("events", "store_cmds", "Read the event log."),
+    ("events", "store_cmds", "List the event log: every stored event in position order."),
 )
-COMMANDS = {name: LazyCommand(f"robota_teach.cli.{module}", text) for name, module, text in _TABLE}
+ALIASES = {"sessions"}  # another name of a listed command, not listed itself
+COMMANDS = {name: LazyCommand(f"robota_teach.cli.{module}", text, name not in ALIASES)
+            for name, module, text in _TABLE}
 
 
 class RootGroup(LazyGroup):

@@ -21,7 +21,9 @@ from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.wording import count, one_of, unknown
 
-memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.")
+memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.\n\n"
+                        "Example: robota-teach memory show k1 Avoid (or: robota-teach memory "
+                        "query k1 Avoid --state 'light_distance=20' --fill typical)")
 
 SHOW_ROWS = 20
 At = Annotated[int | None, typer.Option(

@@ -30,7 +30,9 @@ from robota_teach.core.wording import count, one_of
 SessionArg = Annotated[str, typer.Argument(help="A Robota teaching session.")]
 ModalityArg = Annotated[str, typer.Argument(metavar="MODALITY", help=f"{one_of(MODALITIES)}.")]
 
-drama_app = new_typer("Inspect and edit a Robota or wheeled session's DRAMA network.")
+drama_app = new_typer("Show, diff, erase, export and load a Robota or wheeled session's DRAMA "
+                      "network.\n\n"
+                      "Example: robota-teach drama show d1 --plot heatmap.png")
 
 
 def register(app: typer.Typer) -> None:

@@ -26,7 +26,8 @@ from robota_teach.core.wording import count, one_of
 from robota_teach.storage.database import describe
 from robota_teach.storage.schema import SCHEMA_VERSION
 
-events_app = new_typer("Read the event log.")
+events_app = new_typer("List the event log: every stored event in position order.\n\n"
+                        "Example: robota-teach events list --session k1 --json")
 
 
 def register(app: typer.Typer) -> None:

@@ -22,8 +22,12 @@ from robota_teach.core.wording import one_of
 from robota_teach.storage.store import EventStore
 
 session_app = new_typer("Create, list and show teaching sessions and recorded runs "
-                        "(`sessions` is the same group).")
-lesson_app = new_typer("List and run built-in or user-written lessons.")
+                        "(`sessions` is the same group).\n\n"
+                        "Example: robota-teach session new k1 --robot khepera && robota-teach "
+                        "session list")
+lesson_app = new_typer("List and run built-in or user-written lessons.\n\n"
+                       "Example: robota-teach lesson list && robota-teach lesson run "
+                       "scared-of-light")
 
 ProgressFn = Callable[[str, int, int], None]
 
