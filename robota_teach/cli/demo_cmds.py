@@ -12,6 +12,7 @@ from robota_teach.app.demo import NEXT_COMMANDS, ExperimentResult, run_demo, wri
 from robota_teach.cli.context import db_target, get_store
 from robota_teach.cli.framework import console, print_json
 from robota_teach.cli.teach_cmds import progress_bar
+from robota_teach.core.wording import count
 from robota_teach.storage.database import describe
 
 
@@ -21,7 +22,9 @@ def register(app: typer.Typer) -> None:
 
 def demo(
     ctx: typer.Context,
-    as_json: Annotated[bool, typer.Option("--json", help="Print the summary as JSON.")] = False,
+    as_json: Annotated[bool, typer.Option(
+        "--json", help="Print the summary as JSON: each experiment, the report's index and "
+                       "pages, the database and the commands to try next.")] = False,
     report: Annotated[Path, typer.Option(
         "--report", metavar="DIR", help="Directory for the HTML report of every experiment.")]
     = Path("robota-teach-report"),
@@ -36,12 +39,15 @@ def demo(
     with progress_bar("demo") as progress:
         results = run_demo(store, progress)
     written = write_report(store, results, report)
+    database = describe(db_target(ctx))
     if as_json:
-        print_json([r.to_dict() for r in results])
+        print_json({"experiments": [r.to_dict() for r in results], "report": written["index"],
+                    "pages": written["pages"], "database": database,
+                    "next": list(NEXT_COMMANDS)})
         return
     console.print(summary_table(results))
     console.print(f"\nReport of every experiment: {written['index']}")
-    console.print(f"The sessions are in {describe(db_target(ctx))}. Next, try:")
+    console.print(f"The sessions are in {database}. Next, try:")
     for command in NEXT_COMMANDS:
         console.print(f"  {command}")
 
@@ -58,18 +64,33 @@ def summary_table(results: list[ExperimentResult]) -> Table:
     return table
 
 
-EFFORT_WORDS = {"competences": "competences", "episodes": "episodes",
-                "moulding_steps": "mouldings", "scaffolds": "scaffolds", "moulds": "moulds",
-                "max_scaffolds_per_competence": "scaffolds per competence at most",
-                "max_episodes_per_scaffold": "episodes per scaffold at most",
-                "demonstrations": "demonstrations", "key_presses": "key presses",
-                "max_trials_per_item": "trials per item at most", "seconds": "s of robot time",
-                "rounds": "rounds", "words": "words said"}
+EFFORT_WORDS = {"competences": ("competence", "competences"),
+                "episodes": ("episode", "episodes"),
+                "moulding_steps": ("moulding", "mouldings"),
+                "scaffolds": ("scaffold", "scaffolds"), "moulds": ("mould", "moulds"),
+                "max_scaffolds_per_competence": ("scaffold per competence at most",
+                                                 "scaffolds per competence at most"),
+                "max_episodes_per_scaffold": ("episode per scaffold at most",
+                                              "episodes per scaffold at most"),
+                "demonstrations": ("demonstration", "demonstrations"),
+                "key_presses": ("key press", "key presses"),
+                "max_trials_per_item": ("trial per item at most", "trials per item at most"),
+                "rounds": ("round", "rounds"), "words": ("word said", "words said")}
+"""How the summary names each figure of teaching effort, one and many."""
 
 
 def effort_text(effort: dict[str, Any]) -> str:
-    parts = [f"{v:g} {EFFORT_WORDS.get(k, k.replace('_', ' '))}" for k, v in effort.items()
-             if isinstance(v, int | float)]
+    parts = []
+    for key, value in effort.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            continue
+        if key == "seconds":
+            parts.append(f"{value:g} s of robot time")
+        elif isinstance(value, int):
+            singular, plural = EFFORT_WORDS.get(key, (key.replace("_", " "),) * 2)
+            parts.append(count(value, singular, plural))
+        else:
+            parts.append(f"{value:g} {key.replace('_', ' ')}")
     return ", ".join(parts) if parts else "-"
 
 
@@ -85,9 +106,9 @@ def success_text(evaluation: dict[str, Any]) -> str:
     if places and places.get("mean_error_cm") is not None:
         text += f"; places off by {places['mean_error_cm']:g} cm on average"
     if "max_delay_error_ticks" in evaluation:
-        text += f", delays off by <= {evaluation['max_delay_error_ticks']} tick"
+        text += f", delays off by <= {count(evaluation['max_delay_error_ticks'], 'tick')}"
     if "collisions" in evaluation:
-        text += f", {evaluation['collisions']} collisions"
+        text += f", {count(evaluation['collisions'], 'collision')}"
     return text
 
 
