@@ -53,11 +53,22 @@ def test_status_shows_a_khepera_now_and_draws_its_world(db_path: Path, tmp_path:
     ok(db_path, "mould", "k", "turn_left", "--times", "2")
     figure = tmp_path / "now.png"
     out = ok(db_path, "status", "k", "--last", "2", "--plot", str(figure))
-    assert "learning 'Avoid' (task)" in out.splitlines()[0]
-    assert "  pose: (40.0, 30.0) cm, heading +55 deg" in out
-    assert "    repulsive_force    0" in out
-    assert "  Avoid            task      2 rows, k 1, 0 goals, top weights: " in out
-    assert out.count("PrimitiveMoulded") == 2 and figure.stat().st_size > 5000
+    lines = out.splitlines()
+    assert lines[:5] == ["k (khepera), version 4, tick 6: learning 'Avoid' (task)",
+                         "  pose: (40.0, 30.0) cm, heading +55 deg",
+                         "  arm up, gripper closed, holding nothing",
+                         "  state:",
+                         "    repulsive_force    0"]
+    assert lines[-6:] == [
+        "competences:",
+        "  Avoid            task      2 rows, k 1, 0 goals, top weights: none",
+        "last events:",
+        '        3  PrimitiveMoulded       tick      3  action="turn_left" continuous=false '
+        'executed=["turn_left"]',
+        '        4  PrimitiveMoulded       tick      6  action="turn_left" continuous=false '
+        'executed=["turn_left"]',
+        f"figure written to {figure}"]
+    assert figure.stat().st_size > 5000
     data = json.loads(ok(db_path, "status", "k", "--json"))
     assert data["learning"] == {"mode": "train", "label": "Avoid", "level": "task"}
     assert data["version"] == 4 and len(data["last_events"]) == 4 and len(data["ir"]) == 8
@@ -71,9 +82,12 @@ def test_status_shows_the_doll_and_draws_its_timeline(db_path: Path, tmp_path: P
     ok(db_path, "press", "d", "2")
     figure = tmp_path / "doll.png"
     out = ok(db_path, "status", "d", "--plot", str(figure))
-    assert out.startswith("d (robota), version 9, clock 12 ticks (0.6 s), 8 keys, posture "
-                          "vertical")
-    assert "  on: key:2, tilt:vertical" in out and figure.stat().st_size > 5000
+    assert out.splitlines()[:4] == [
+        "d (robota), version 9, clock 12 ticks (0.6 s), 8 keys, posture vertical",
+        "  on: key:2, tilt:vertical",
+        "  sound slots: none recorded",
+        "strongest learned connections:"]
+    assert figure.stat().st_size > 5000
     data = json.loads(ok(db_path, "status", "d", "--json"))
     assert data["on"] == ["key:2", "tilt:vertical"] and data["clock"] == 12
 

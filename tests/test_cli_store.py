@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import sqlite3
 from pathlib import Path
 
@@ -61,7 +62,17 @@ def test_sessions_and_events_as_json(filled_db: Path) -> None:
 
 def test_tables_are_printed_for_people(filled_db: Path) -> None:
     result = cli(filled_db, "sessions", "list")
-    assert result.exit_code == 0 and "teach-1" in result.stdout and "khepera" in result.stdout
+    assert result.exit_code == 0
+    shown = re.sub(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00", "YYYY-MM-DDThh:mm:ss+00:00",
+                   result.stdout)
+    assert [line.rstrip() for line in shown.splitlines()] == [
+        "                             2 sessions",
+        "┏━━━━━━━━━┳━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━━━━━━━━━━━━━━┓",
+        "┃ name    ┃ robot   ┃ kind     ┃ events ┃ created                   ┃",
+        "┡━━━━━━━━━╇━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━━━━━━━━━━━━━━┩",
+        "│ teach-1 │ khepera │ teaching │ 3      │ YYYY-MM-DDThh:mm:ss+00:00 │",
+        "│ teach-2 │ robota  │ teaching │ 1      │ YYYY-MM-DDThh:mm:ss+00:00 │",
+        "└─────────┴─────────┴──────────┴────────┴───────────────────────────┘"]
 
 
 def test_export_import_export_is_byte_identical(taught_db: Path, tmp_path: Path) -> None:

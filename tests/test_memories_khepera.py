@@ -114,8 +114,7 @@ def test_identical_sessions_diff_to_nothing(live_store, db_path) -> None:
     small_session(live_store, "b", seed=9)
     data = json.loads(cli(db_path, "memory", "diff", "a", "b", "--json").stdout)
     assert all(memory.is_empty_diff(d) for d in data["competences"].values())
-    text = cli(db_path, "memory", "diff", "a", "b").stdout
-    assert "no difference" in text
+    assert cli(db_path, "memory", "diff", "a", "b").stdout == "Wander: no difference (5 rows)\n"
 
 
 def test_retracting_a_wrong_episode_restores_the_prediction(live_store, db_path) -> None:

@@ -75,7 +75,7 @@ def test_session_new_records_the_preset_and_drama_show_shows_it(tmp_path):
     assert lit["deviations"] == dict.fromkeys(DEVIATIONS, False)
     assert rob["deviations"] == dict.fromkeys(DEVIATIONS, True)
     text = cli(db, "drama", "show", "lit").stdout
-    assert "DRAMA preset paper; deviations on: none" in text
+    assert text.splitlines()[-1] == "DRAMA preset paper; deviations on: none"
 
 
 def test_a_bad_preset_is_refused_before_anything_is_written(tmp_path):

@@ -47,8 +47,8 @@ def status(
     if view["last_events"]:
         say("last events:")
         for e in view["last_events"]:
-            say(shorten(f"  {e['position']:>7}  {e['type']:<22} tick {e['tick']:>6}  "
-                        f"{e['summary']}", SUMMARY_WIDTH))
+            line = f"  {e['position']:>7}  {e['type']:<22} tick {e['tick']:>6}  {e['summary']}"
+            say(shorten(line.rstrip(), SUMMARY_WIDTH))
     for note in view["notes"]:
         say(f"note: {note}")
     if "plot" in view:

@@ -1,0 +1,511 @@
+# ruff: noqa: E501  (the expected output is written out as printed, wide tables included)
+"""The exact text of the commands users read most, on a small hand-taught Khepera session and a
+Robota session, and the shape of their ``--json``: every expected line is written out here.
+
+Rich pads a centred table title with spaces; lines are compared without trailing spaces where a
+table is printed (``lines``), and whole everywhere else.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.cli_helpers import cli
+
+TEACHING = (
+    ("session", "new", "k", "--robot", "khepera", "--world", "obstacle-room", "--seed", "3"),
+    ("learn", "k", "start", "--level", "task", "--label", "Avoid"),
+    ("mould", "k", "forward", "--times", "2"),
+    ("scaffold", "k", "robot-move", "--x", "40", "--y", "42", "--heading-deg", "90"),
+    ("mould", "k", "forward", "--times", "2"),
+    ("mould", "k", "turn_left", "--times", "2"),
+    ("goal", "k"),
+    ("learn", "k", "stop"),
+    ("session", "new", "d", "--robot", "robota"),
+    ("show", "d", "hand-left"),
+    ("wait", "d", "10"),
+    ("press", "d", "2"),
+    ("wait", "d", "40"),
+)
+
+
+@pytest.fixture(scope="module")
+def taught(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A Khepera session ``k`` (one Avoid episode: 6 moulds around a move, a goal) and a Robota
+    session ``d`` (a movement, a key press); only read by the tests below."""
+    db = tmp_path_factory.mktemp("exact") / "teach.db"
+    for args in TEACHING:
+        result = cli(db, *args)
+        assert result.exit_code == 0, (args, result.stderr)
+    return db
+
+
+def out(db: Path, *args: str) -> str:
+    result = cli(db, *args)
+    assert result.exit_code == 0, result.stderr
+    assert result.stderr == ""
+    return result.stdout
+
+
+def lines(text: str) -> list[str]:
+    return [line.rstrip() for line in text.splitlines()]
+
+
+def data(db: Path, *args: str) -> Any:
+    return json.loads(out(db, *args, "--json"))
+
+
+def refused(db: Path, *args: str) -> str:
+    """The one line a refusal prints (exit 1, nothing on stdout)."""
+    result = cli(db, *args)
+    assert (result.exit_code, result.stdout) == (1, ""), result.stdout
+    assert result.stderr.count("\n") == 1
+    return result.stderr
+
+
+def shape(value: Any, depth: int = 3) -> Any:
+    """A JSON value's schema: keys and value types, ``depth`` objects down (a list by the shape
+    its items share)."""
+    if isinstance(value, dict):
+        return {k: shape(v, depth - 1) for k, v in value.items()} if depth else "object"
+    if isinstance(value, list):
+        shapes = [shape(v, depth) for v in value]
+        assert all(s == shapes[0] for s in shapes), "a list of unlike items"
+        return shapes[:1]
+    return {type(None): "null", bool: "bool", int: "int", float: "float", str: "str"}[type(value)]
+
+
+FEATURE_FLOATS = {name: "float" for name in (
+    "arm_up", "bar_size", "bar_std", "bars_seen", "gripper_open", "light_angle",
+    "light_distance", "object_in_gripper", "repulsive_angle", "repulsive_force", "resistivity")}
+EVENT_LINE = {"position": "int", "summary": "str", "tick": "int", "type": "str", "version": "int"}
+
+
+STATUS_K = """\
+k (khepera), version 11, tick 18: not learning (moulds run in intermediate mode)
+  pose: (40.0, 44.0) cm, heading +100 deg
+  arm up, gripper closed, holding nothing
+  state:
+    repulsive_force    1647
+    repulsive_angle    -0.2106
+    light_distance     150
+    light_angle        0
+    bars_seen          0
+    bar_size           0
+    bar_std            0
+    arm_up             1
+    gripper_open       0
+    object_in_gripper  0
+    resistivity        0
+competences:
+  Avoid            task      7 rows, k 1, 1 goal, top weights: repulsive_force 1.38, repulsive_angle 1.38
+last events:
+        2  LearningStarted        tick      0  level="task" label="Avoid"
+        3  PrimitiveMoulded       tick      3  action="forward" continuous=false executed=["forward"]
+        4  PrimitiveMoulded       tick      6  action="forward" continuous=false executed=["forward"]
+        5  ScaffoldChanged        tick      6  change="robot_moved" details={"heading":1.5707963267948966,"x":40.0,"y":42.0}
+        6  PrimitiveMoulded       tick      9  action="forward" continuous=false executed=["forward"]
+        7  PrimitiveMoulded       tick     12  action="forward" continuous=false executed=["forward"]
+        8  PrimitiveMoulded       tick     15  action="turn_left" continuous=false executed=["turn_left"]
+        9  PrimitiveMoulded       tick     18  action="turn_left" continuous=false executed=["turn_left"]
+       10  GoalMarked             tick     18
+       11  LearningStopped        tick     18  label="Avoid"
+"""
+
+STATUS_D = """\
+d (robota), version 11, clock 52 ticks (2.6 s), 8 keys, posture vertical
+  on: tilt:vertical
+  sound slots: none recorded
+strongest learned connections:
+  ir:chest_right -> key:2: cf 1, tp 0.8007, delay 11.0 ticks
+  key:2 -> ir:chest_right: cf 1, tp 1.2489, delay -11.0 ticks
+  key:2 -> motor:arm_right: cf 1, tp 1.2239, delay -10.0 ticks
+  motor:arm_right -> ir:chest_right: cf 1, tp 1.0204, delay -1.0 ticks
+  motor:arm_right -> key:2: cf 1, tp 0.8171, delay 10.0 ticks
+last events:
+       13  DemonstratorMoved      tick      0  move="hand-left"
+       14  SensorChanged          tick      0  unit="ir:chest_right" value=1 tick=0
+       15  TicksWaited            tick      1  ticks=10
+       16  ActuatorChanged        tick      1  unit="motor:arm_right" value=1 tick=1
+       17  SensorChanged          tick      4  unit="ir:chest_right" value=0 tick=4
+       18  ActuatorChanged        tick      7  unit="motor:arm_right" value=0 tick=7
+       19  KeyPressed             tick     11  key=2
+       20  SensorChanged          tick     11  unit="key:2" value=1 tick=11
+       21  TicksWaited            tick     12  ticks=40
+       22  SensorChanged          tick     13  unit="key:2" value=0 tick=13
+"""
+
+EPISODES_K = """\
+                           1 episode of k (khepera)
+┏━━━┳━━━━━━━━━━━┳━━━━━━━┳━━━━━━━━┳━━━━━━━┳━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━┓
+┃ # ┃ positions ┃ ticks ┃ events ┃ state ┃ summary                           ┃
+┡━━━╇━━━━━━━━━━━╇━━━━━━━╇━━━━━━━━╇━━━━━━━╇━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━━┩
+│ 1 │ 2-11      │ 0-18  │ 10     │       │ Avoid: 6 moulds, goal, 1 scaffold │
+└───┴───────────┴───────┴────────┴───────┴───────────────────────────────────┘
+"""
+
+EPISODES_D = """\
+                      1 episode of d (robota)
+┏━━━┳━━━━━━━━━━━┳━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
+┃ # ┃ positions ┃ ticks ┃ events ┃ state       ┃ summary          ┃
+┡━━━╇━━━━━━━━━━━╇━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
+│ 1 │ 13-22     │ 0-13  │ 9      │ in progress │ hand-left, key 2 │
+└───┴───────────┴───────┴────────┴─────────────┴──────────────────┘
+"""
+
+SESSIONS = """\
+                            2 sessions
+┏━━━━━━┳━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━━━━━━━━━━━━━━┓
+┃ name ┃ robot   ┃ kind     ┃ events ┃ created                   ┃
+┡━━━━━━╇━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━━━━━━━━━━━━━━┩
+│ k    │ khepera │ teaching │ 11     │ YYYY-MM-DDThh:mm:ss+00:00 │
+│ d    │ robota  │ teaching │ 11     │ YYYY-MM-DDThh:mm:ss+00:00 │
+└──────┴─────────┴──────────┴────────┴───────────────────────────┘
+"""
+
+DRAMA_D = """\
+                              d at position 22
+┏━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┳━━━━━━━━┳━━━━┳━━━━━━━━━━━━━━━┳━━━━━━━┓
+┃ source           ┃ target           ┃ tp     ┃ cf ┃ delay (ticks) ┃ fixed ┃
+┡━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━╇━━━━━━━━╇━━━━╇━━━━━━━━━━━━━━━╇━━━━━━━┩
+│ ir:chest_left    │ motor:arm_left   │ 0.9800 │ 1  │ 1             │ yes   │
+│ ir:chest_right   │ key:2            │ 0.8007 │ 1  │ 11            │       │
+│ ir:chest_right   │ motor:arm_right  │ 0.9800 │ 1  │ 1             │ yes   │
+│ ir:glasses_left  │ motor:head_left  │ 0.9800 │ 1  │ 1             │ yes   │
+│ ir:glasses_right │ motor:head_right │ 0.9800 │ 1  │ 1             │ yes   │
+│ key:2            │ ir:chest_right   │ 1.2489 │ 1  │ -11           │       │
+│ key:2            │ motor:arm_right  │ 1.2239 │ 1  │ -10           │       │
+│ motor:arm_right  │ ir:chest_right   │ 1.0204 │ 1  │ -1            │       │
+│ motor:arm_right  │ key:2            │ 0.8171 │ 1  │ 10            │       │
+└──────────────────┴──────────────────┴────────┴────┴───────────────┴───────┘
+9 connections over 23 units; erased modality pairs: none
+DRAMA preset robust; deviations on: flip_ratio, cf_confirming, robust_tp, cues_are_inputs, inputs_associate, cue_wta, replay_episode, fire_at_delay, relative_e, fixed_exempt, quiet_learning
+"""
+
+MEMORY_SHOW_K = """\
+Avoid in k at position 22: 7 rows, k = 1 (k rule)
+                weights
+┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
+┃ feature           ┃ information gain ┃
+┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
+│ repulsive_force   │ 1.378783         │
+│ repulsive_angle   │ 1.378783         │
+│ light_distance    │ 0.000000         │
+│ light_angle       │ 0.000000         │
+│ bars_seen         │ 0.000000         │
+│ bar_size          │ 0.000000         │
+│ bar_std           │ 0.000000         │
+│ arm_up            │ 0.000000         │
+│ gripper_open      │ 0.000000         │
+│ object_in_gripper │ 0.000000         │
+│ resistivity       │ 0.000000         │
+└───────────────────┴──────────────────┘
+                                                                                     rows
+┏━━━┳━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┳━━━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓
+┃ # ┃ label     ┃ repulsive_force ┃ repulsive_angle ┃ light_distance ┃ light_angle ┃ bars_seen ┃ bar_size ┃ bar_std ┃ arm_up ┃ gripper_open ┃ object_in_gripper ┃ resistivity ┃
+┡━━━╇━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━╇━━━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━┩
+│ 0 │ forward   │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 1 │ forward   │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 2 │ forward   │ 616.506         │ -0.00732335     │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 3 │ forward   │ 1005.51         │ -0.008302       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 4 │ turn_left │ 1639.81         │ 0.0868967       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 5 │ turn_left │ 1694.68         │ -0.103303       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 6 │ @goal     │ 1647.43         │ -0.210627       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+└───┴───────────┴─────────────────┴─────────────────┴────────────────┴─────────────┴───────────┴──────────┴─────────┴────────┴──────────────┴───────────────────┴─────────────┘
+"""
+
+MEMORY_SHOW_K_AT_5 = """\
+Avoid in k at position 5: 2 rows, k = 1 (k rule)
+                weights
+┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
+┃ feature           ┃ information gain ┃
+┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
+│ repulsive_force   │ 0.000000         │
+│ repulsive_angle   │ 0.000000         │
+│ light_distance    │ 0.000000         │
+│ light_angle       │ 0.000000         │
+│ bars_seen         │ 0.000000         │
+│ bar_size          │ 0.000000         │
+│ bar_std           │ 0.000000         │
+│ arm_up            │ 0.000000         │
+│ gripper_open      │ 0.000000         │
+│ object_in_gripper │ 0.000000         │
+│ resistivity       │ 0.000000         │
+└───────────────────┴──────────────────┘
+                                                                                    rows
+┏━━━┳━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┳━━━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓
+┃ # ┃ label   ┃ repulsive_force ┃ repulsive_angle ┃ light_distance ┃ light_angle ┃ bars_seen ┃ bar_size ┃ bar_std ┃ arm_up ┃ gripper_open ┃ object_in_gripper ┃ resistivity ┃
+┡━━━╇━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━╇━━━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━┩
+│ 0 │ forward │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+│ 1 │ forward │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
+└───┴─────────┴─────────────────┴─────────────────┴────────────────┴─────────────┴───────────┴──────────┴─────────┴────────┴──────────────┴───────────────────┴─────────────┘
+"""
+
+MEMORY_QUERY_K = """\
+chosen: turn_left (k = 1, votes: turn_left 1)
+features left out, taken as the table's median: light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+                  level 1: distance 1.50935
+┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━┳━━━━━━━━━━━━━━━━━━━━━━┓
+┃ feature           ┃ weight  ┃ query ┃ row 4: turn_left     ┃
+┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━╇━━━━━━━━━━━━━━━━━━━━━━┩
+│ repulsive_force   │ 1.37878 │ 3000  │ 1639.81 (1.10665)    │
+│ repulsive_angle   │ 1.37878 │ 0     │ 0.0868967 (0.402697) │
+│ light_distance    │ 0       │ 150   │ 150 (0)              │
+│ light_angle       │ 0       │ 0     │ 0 (0)                │
+│ bars_seen         │ 0       │ 0     │ 0 (0)                │
+│ bar_size          │ 0       │ 0     │ 0 (0)                │
+│ bar_std           │ 0       │ 0     │ 0 (0)                │
+│ arm_up            │ 0       │ 1     │ 1 (0)                │
+│ gripper_open      │ 0       │ 0     │ 0 (0)                │
+│ object_in_gripper │ 0       │ 0     │ 0 (0)                │
+│ resistivity       │ 0       │ 0     │ 0 (0)                │
+└───────────────────┴─────────┴───────┴──────────────────────┘
+                weights
+┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
+┃ feature           ┃ information gain ┃
+┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
+│ repulsive_force   │ 1.378783         │
+│ repulsive_angle   │ 1.378783         │
+│ light_distance    │ 0.000000         │
+│ light_angle       │ 0.000000         │
+│ bars_seen         │ 0.000000         │
+│ bar_size          │ 0.000000         │
+│ bar_std           │ 0.000000         │
+│ arm_up            │ 0.000000         │
+│ gripper_open      │ 0.000000         │
+│ object_in_gripper │ 0.000000         │
+│ resistivity       │ 0.000000         │
+└───────────────────┴──────────────────┘
+"""
+
+MEMORY_DIFF_K = """\
+Avoid: 2 -> 7 rows, 5 added, 0 removed
+  + forward: repulsive_force=616.506, repulsive_angle=-0.00732335, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  + forward: repulsive_force=1005.51, repulsive_angle=-0.008302, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  + turn_left: repulsive_force=1639.81, repulsive_angle=0.0868967, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  + turn_left: repulsive_force=1694.68, repulsive_angle=-0.103303, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  + @goal: repulsive_force=1647.43, repulsive_angle=-0.210627, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  weight repulsive_force: 0.000000 -> 1.378783
+  weight repulsive_angle: 0.000000 -> 1.378783
+  prediction forward -> turn_left at repulsive_force=1639.81, repulsive_angle=0.0868967, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  prediction forward -> @goal at repulsive_force=1647.43, repulsive_angle=-0.210627, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+  prediction forward -> turn_left at repulsive_force=1694.68, repulsive_angle=-0.103303, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
+"""
+
+# ---- status ---------------------------------------------------------------------------------
+
+def test_status_of_a_khepera_session(taught: Path) -> None:
+    assert out(taught, "status", "k") == STATUS_K
+
+
+def test_status_of_a_robota_session(taught: Path) -> None:
+    assert out(taught, "status", "d") == STATUS_D
+
+
+def test_status_json(taught: Path) -> None:
+    khepera = data(taught, "status", "k")
+    assert shape(khepera) == {
+        "ambient": ["int"], "features": FEATURE_FLOATS,
+        "gripper": {"arm_up": "bool", "carried": "null", "object_present": "bool",
+                    "open": "bool"},
+        "hierarchy": {"active": "null", "competences": [
+            {"goals": "int", "k": "int", "label": "str", "level": "str", "rows": "int",
+             "steps": [], "top_weights": ["object"], "uses": []}],
+            "effort": {"Avoid": "object"}, "top": "null"},
+        "ir": ["int"], "last_events": [EVENT_LINE],
+        "learning": {"label": "null", "level": "null", "mode": "str"}, "notes": [],
+        "pose": {"heading": "float", "heading_deg": "float", "x": "float", "y": "float"},
+        "robot": "str", "session": "str", "tick": "int", "version": "int",
+        "world": {"arena": {"height": "float", "width": "float"}, "containers": [],
+                  "objects": [], "obstacles": [{"height": "float", "width": "float",
+                                                "x": "float", "y": "float"}],
+                  "robot": {"heading": "float", "x": "float", "y": "float"}}}
+    assert (khepera["session"], khepera["robot"], khepera["version"], khepera["tick"]) == \
+        ("k", "khepera", 11, 18)
+    assert [e["position"] for e in khepera["last_events"]] == list(range(2, 12))
+    assert khepera["hierarchy"]["competences"][0]["top_weights"][0] == {
+        "feature": "repulsive_force", "weight": 1.3787834934861753}
+    doll = data(taught, "status", "d")
+    assert shape(doll) == {
+        "clock": "int", "connections": [{"cf": "float", "delay_ticks": "float", "dst": "str",
+                                         "src": "str", "tp": "float"}],
+        "keys": "int", "last_events": [EVENT_LINE], "notes": [], "on": ["str"],
+        "posture": "str", "robot": "str", "session": "str", "slots": {}, "version": "int"}
+    assert (doll["clock"], doll["keys"], doll["on"], doll["posture"]) == \
+        (52, 8, ["tilt:vertical"], "vertical")
+    assert doll["last_events"][6] == {"position": 19, "summary": "key=2", "tick": 11,
+                                      "type": "KeyPressed", "version": 8}
+
+
+# ---- episodes list ----------------------------------------------------------------------------
+
+def test_episodes_list(taught: Path) -> None:
+    assert lines(out(taught, "episodes", "list", "k")) == EPISODES_K.splitlines()
+    assert lines(out(taught, "episodes", "list", "d")) == EPISODES_D.splitlines()
+
+
+def test_episodes_list_json(taught: Path) -> None:
+    khepera = data(taught, "episodes", "list", "k")
+    assert shape(khepera) == {"count": "int", "dropped": "int", "episodes": [
+        {"competence": "str", "events": "int", "goals": "int", "in_progress": "bool",
+         "k": "null", "level": "str", "moulds": "int", "negatives": "int", "number": "int",
+         "positions": ["int"], "retracted": "str", "scaffolds": "int", "stopped": "bool",
+         "summary": "str", "ticks": ["int"]}], "robot": "str", "session": "str"}
+    assert khepera["episodes"][0] == {
+        "competence": "Avoid", "events": 10, "goals": 1, "in_progress": False, "k": None,
+        "level": "task", "moulds": 6, "negatives": 0, "number": 1, "positions": [2, 11],
+        "retracted": "no", "scaffolds": 1, "stopped": True,
+        "summary": "Avoid: 6 moulds, goal, 1 scaffold", "ticks": [0, 18]}
+    doll = data(taught, "episodes", "list", "d")
+    assert shape(doll) == {"count": "int", "dropped": "int", "episodes": [
+        {"acts": "int", "events": "int", "in_progress": "bool", "item": "null",
+         "keys": ["int"], "number": "int", "positions": ["int"], "retracted": "str",
+         "summary": "str", "ticks": ["int"], "trial": "null", "units": ["str"]}],
+        "robot": "str", "session": "str"}
+    assert (doll["count"], doll["episodes"][0]["summary"], doll["episodes"][0]["units"]) == \
+        (1, "hand-left, key 2", ["ir:chest_right", "key:2"])
+
+
+# ---- sessions list ----------------------------------------------------------------------------
+
+def test_sessions_list(taught: Path) -> None:
+    shown, dates = re.subn(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\+00:00",
+                           "YYYY-MM-DDThh:mm:ss+00:00", out(taught, "sessions", "list"))
+    assert dates == 2 and lines(shown) == SESSIONS.splitlines()  # ISO 8601, to the second
+    assert out(taught, "session", "list") == out(taught, "sessions", "list")
+
+
+def test_sessions_list_json(taught: Path) -> None:
+    rows = data(taught, "sessions", "list")
+    assert shape(rows, 1) == [{"created_at": "str", "events": "int", "kind": "str",
+                               "name": "str", "parent": "null", "robot": "str", "seed": "int",
+                               "settings": "object"}]
+    assert all(re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d(\.\d{6})?\+00:00", r["created_at"])
+               for r in rows)
+    assert [(r["name"], r["robot"], r["kind"], r["events"], r["seed"]) for r in rows] == \
+        [("k", "khepera", "teaching", 11, 3), ("d", "robota", "teaching", 11, 0)]
+    assert rows[0]["settings"]["world_name"] == "obstacle-room"
+    assert rows[1]["settings"]["drama_preset"] == "robust"
+
+
+def test_the_sessions_alias_works_in_a_fresh_process(taught: Path) -> None:
+    """`sessions list` is the first command the demo suggests; the alias must find its
+    commands without `session` having been loaded in the same process."""
+    command = Path(sys.executable).parent / "robota-teach"
+    done = subprocess.run([str(command), "--db", str(taught), "sessions", "list", "--json"],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert [r["name"] for r in json.loads(done.stdout)] == ["k", "d"]
+
+
+# ---- drama show -------------------------------------------------------------------------------
+
+def test_drama_show(taught: Path) -> None:
+    assert lines(out(taught, "drama", "show", "d")) == DRAMA_D.splitlines()
+    assert refused(taught, "drama", "show", "k") == (
+        "Error: session 'k' is a khepera session; DRAMA is the network of robota and wheeled "
+        "sessions (use `memory show` for a Khepera)\n")
+
+
+def test_drama_show_json(taught: Path) -> None:
+    shown = data(taught, "drama", "show", "d")
+    switches = ("cf_confirming", "cue_wta", "cues_are_inputs", "fire_at_delay", "fixed_exempt",
+                "flip_ratio", "inputs_associate", "quiet_learning", "relative_e",
+                "replay_episode", "robust_tp")
+    assert shape(shown) == {
+        "at": "int", "connections": "int", "deviations": dict.fromkeys(switches, "bool"),
+        "erased": [], "include_retracted": "bool",
+        "parameters": {"T": "float", "a": "float", "decay": "float", "e": "float",
+                       "fixed_cf": "float", "floor": "float", "learn_tolerance": "float",
+                       **dict.fromkeys(switches, "bool")},
+        "preset": "str", "preset_recorded": "bool", "session": "str",
+        "strongest": [{"cf": "float", "delay_ticks": "float", "dst": "str", "fixed": "bool",
+                       "src": "str", "tp": "float"}],
+        "units": "int"}
+    assert (shown["at"], shown["connections"], shown["units"], shown["preset"]) == \
+        (22, 9, 23, "robust")
+    assert shown["strongest"][1] == {"cf": 1.0, "delay_ticks": 11.0,
+                                     "dst": "key:2", "fixed": False, "src": "ir:chest_right",
+                                     "tp": 0.8007313507497958}
+
+
+# ---- memory show, query, diff -----------------------------------------------------------------
+
+def test_memory_show(taught: Path) -> None:
+    assert lines(out(taught, "memory", "show", "k", "Avoid")) == MEMORY_SHOW_K.splitlines()
+    assert lines(out(taught, "memory", "show", "k", "Avoid", "--at", "5")) == \
+        MEMORY_SHOW_K_AT_5.splitlines()
+
+
+def test_memory_show_json(taught: Path) -> None:
+    shown = data(taught, "memory", "show", "k", "Avoid")
+    assert shape(shown) == {"at": "int", "competence": "str", "include_retracted": "bool",
+                            "k": "int", "k_rule": "bool",
+                            "rows": [{"features": FEATURE_FLOATS, "label": "str"}],
+                            "session": "str", "size": "int", "weights": FEATURE_FLOATS}
+    assert [row["label"] for row in shown["rows"]] == [
+        "forward", "forward", "forward", "forward", "turn_left", "turn_left", "@goal"]
+    assert (shown["at"], shown["k"], shown["k_rule"], shown["size"]) == (22, 1, True, 7)
+    assert shown["weights"]["repulsive_angle"] == 1.3787834934861753
+
+
+def test_memory_query(taught: Path) -> None:
+    shown = out(taught, "memory", "query", "k", "Avoid", "--state",
+                "repulsive_force=3000,repulsive_angle=0", "--fill", "typical")
+    assert lines(shown) == MEMORY_QUERY_K.splitlines()
+
+
+def test_memory_query_json(taught: Path) -> None:
+    answer = data(taught, "memory", "query", "k", "Avoid", "--state",
+                  "repulsive_force=3000,repulsive_angle=0", "--fill", "typical")
+    filled = {k: v for k, v in FEATURE_FLOATS.items()
+              if k not in ("repulsive_force", "repulsive_angle")}
+    assert shape(answer) == {
+        "at": "int", "competence": "str", "filled": filled, "k": "int", "label": "str",
+        "levels": [{"distance": "float", "level": "int", "rows": [
+            {"contributions": ["float"], "distance": "float", "features": ["float"],
+             "index": "int", "label": "str"}]}],
+        "session": "str", "state": FEATURE_FLOATS, "tie_break": "null",
+        "votes": {"turn_left": "int"}, "weights": FEATURE_FLOATS}
+    assert (answer["label"], answer["votes"], answer["levels"][0]["rows"][0]["index"]) == \
+        ("turn_left", {"turn_left": 1}, 4)
+    assert answer["filled"]["light_distance"] == 150.0 and answer["filled"]["arm_up"] == 1.0
+
+
+def test_memory_diff(taught: Path) -> None:
+    assert out(taught, "memory", "diff", "k", "Avoid", "--from", "5", "--to", "11") == \
+        MEMORY_DIFF_K
+    assert out(taught, "memory", "diff", "k", "Avoid", "--from", "11", "--to", "22") == \
+        "Avoid: no difference (7 rows)\n"
+
+
+def test_memory_diff_json(taught: Path) -> None:
+    diff = data(taught, "memory", "diff", "k", "Avoid", "--from", "5", "--to", "11")
+    assert shape(diff) == {
+        "competence": "str", "from": "int", "k_changed": "null",
+        "predictions_flipped": [{"from": "str", "state": FEATURE_FLOATS, "to": "str"}],
+        "probes": "int", "rows_added": [{"features": FEATURE_FLOATS, "label": "str"}],
+        "rows_removed": [], "session": "str", "size": {"from": "int", "to": "int"},
+        "to": "int", "weights_changed": {"repulsive_angle": {"from": "float", "to": "float"},
+                                         "repulsive_force": {"from": "float", "to": "float"}}}
+    assert (diff["size"], diff["probes"]) == ({"from": 2, "to": 7}, 6)
+    assert [(f["from"], f["to"]) for f in diff["predictions_flipped"]] == [
+        ("forward", "turn_left"), ("forward", "@goal"), ("forward", "turn_left")]
+
+
+@pytest.mark.parametrize("args", [
+    ("memory", "show", "d", "Avoid"),
+    ("memory", "query", "d", "Avoid", "--state", "repulsive_force=1"),
+    ("memory", "diff", "d", "Avoid", "--from", "13", "--to", "22"),
+])
+def test_memory_commands_refuse_a_robota_session_in_one_line(taught: Path,
+                                                             args: tuple[str, ...]) -> None:
+    assert refused(taught, *args) == ("Error: session 'd' is a robota session; memory tables "
+                                      "are Khepera's (use `drama show` for a Robota)\n")
