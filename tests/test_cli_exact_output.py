@@ -509,3 +509,35 @@ def test_memory_commands_refuse_a_robota_session_in_one_line(taught: Path,
                                                              args: tuple[str, ...]) -> None:
     assert refused(taught, *args) == ("Error: session 'd' is a robota session; memory tables "
                                       "are Khepera's (use `drama show` for a Robota)\n")
+
+
+# ---- results as words: run, replay ----------------------------------------------------------
+
+def test_run_and_replay_print_words_and_nothing_on_stderr(taught: Path, tmp_path: Path) -> None:
+    db = tmp_path / "copy.db"
+    db.write_bytes(taught.read_bytes())  # a run is stored: the shared database stays as it is
+    assert lines(out(db, "run", "d", "--trigger", "key:2")) == """\
+┌───────────────┬─────────────────────────────────────────────────────┐
+│ session       │ d                                                   │
+│ run           │ d.run1                                              │
+│ trigger       │ key:2                                               │
+│ trigger units │ key:2                                               │
+│ actions       │ motor:arm_right at tick 2                           │
+│ words         │ none                                                │
+│ slots played  │ none                                                │
+│ retrieved     │ ir:chest_right at tick 1, motor:arm_right at tick 2 │
+└───────────────┴─────────────────────────────────────────────────────┘""".splitlines()
+    assert lines(out(db, "replay", "d", "--verify")) == """\
+┌─────────────┬─────┐
+│ session     │ d   │
+│ events      │ 11  │
+│ regenerated │ 11  │
+│ ok          │ yes │
+│ divergence  │ -   │
+│ memory      │ -   │
+│ world       │ -   │
+└─────────────┴─────┘""".splitlines()
+    assert lines(out(db, "run", "k", "Avoid", "--steps", "5"))[14:17] == [
+        "│ measures      │ collisions 0.0, steps 5.0          │",
+        "│ start         │ x 40.0, y 30.0, heading 0.7854     │",
+        "│ end           │ x 43.571, y 33.511, heading 0.7722 │"]

@@ -23,3 +23,17 @@ def test_a_refusal_names_the_valid_values_one_way() -> None:
         "unknown robot 'dog': valid robots are khepera, robota"
     assert unknown("criterion", "x", ["a"], "criteria") == \
         "unknown criterion 'x': valid criteria are a"
+
+
+def test_a_result_reads_as_words_not_as_data() -> None:
+    from robota_teach.cli.render import field_text, value_text
+
+    assert field_text("max_delay_error_ticks") == "max delay error ticks"
+    assert [value_text(v) for v in (None, True, False, 3, 0.5, "x", [], {})] == \
+        ["-", "yes", "no", "3", "0.5", "x", "none", "none"]
+    assert value_text({"x": 40.0, "y": 30.0, "heading": 0.7854}) == "x 40.0, y 30.0, heading 0.7854"
+    assert value_text([{"tick": 1, "unit": "ir:chest_right"}, {"tick": 2, "unit": "key:2"}]) == \
+        "ir:chest_right at tick 1, key:2 at tick 2"
+    assert value_text([{"item": "key 2", "expected": ["motor:arm_right"], "ok": True},
+                       {"item": "key 3", "expected": [], "ok": False}]) == \
+        "item key 2, expected (motor:arm_right), ok yes; item key 3, expected none, ok no"

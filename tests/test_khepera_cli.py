@@ -122,7 +122,12 @@ def test_lesson_run_prints_the_teaching_effort(db_path: Path, tmp_path: Path) ->
                       'level = "task"\nteacher = "avoid-obstacles"\nepisodes = 3\n',
                       encoding="utf-8")
     out = ok(db_path, "lesson", "run", str(lesson))
-    assert "teaching budget" in out and "episodes per scaffold" in out and "Avoid" in out
+    shown = out.splitlines()
+    cells = [[c.strip() for c in line.split("│")[1:-1]] for line in shown]
+    assert shown[0] == "Lesson 'short' taught in session 'short'."
+    assert cells[5] == ["Avoid", "task", "3", "1", "3", "34"]
+    assert cells[11] == ["totals", "moulding steps 34, scaffolds 4, episodes 3, competences 1, "
+                                   "events 48"]
     before = sha256(db_path)
     refused = fails(db_path, "lesson", "run", str(lesson))
     assert refused.startswith("Error: session 'short' already has lesson 'short' (taught with "

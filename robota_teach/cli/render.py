@@ -39,3 +39,35 @@ def timeline_text(item: dict[str, Any]) -> str:
         return f"tick {item['tick']:>7}  plays slot {item['unit'].split(':')[1]}: " \
                f"{item['value']!r}"
     return f"tick {item['tick']:>7}  {item['unit']} -> {item['value']}"
+
+
+def field_text(key: str) -> str:
+    """A result's field name as words: ``success_rate`` -> ``success rate``."""
+    return key.replace("_", " ")
+
+
+def value_text(value: Any, nested: bool = False) -> str:
+    """A result's value as words, for people (``--json`` keeps the data): yes/no, ``-`` for
+    nothing, ``key value`` pairs, lists joined by commas (``;`` between records), a unit at a
+    tick as ``unit at tick N``."""
+    if value is None:
+        return "-"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, str | int | float):
+        return str(value)
+    if isinstance(value, dict):
+        if not value:
+            return "none"
+        if set(value) == {"tick", "unit"}:
+            return f"{value['unit']} at tick {value['tick']}"
+        text = ", ".join(f"{field_text(str(k))} {value_text(v, True)}" for k, v in value.items())
+        return f"({text})" if nested else text
+    if isinstance(value, list | tuple):
+        if not value:
+            return "none"
+        records = all(isinstance(v, dict) and set(v) != {"tick", "unit"} for v in value)
+        text = ("; " if records else ", ").join(value_text(v, records) if not records
+                                                 else value_text(v) for v in value)
+        return f"({text})" if nested else text
+    return str(value)

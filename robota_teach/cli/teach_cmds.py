@@ -9,6 +9,7 @@ from types import ModuleType
 from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
@@ -393,16 +394,10 @@ def budget_table(budget: dict[str, dict[str, Any]]) -> Table:
 
 
 def render_mapping(data: dict[str, Any]) -> None:
+    """A result as a two-column table of words (``--json`` gives the data itself)."""
+    from robota_teach.cli.render import field_text, value_text
+
     table = Table("field", "value", show_header=False)
     for key, value in data.items():
-        text = value if isinstance(value, str) else _compact(value)
-        table.add_row(key, text)
+        table.add_row(field_text(key), escape(value_text(value)))
     console.print(table)
-
-
-def _compact(value: Any) -> str:
-    import json
-
-    from robota_teach.cli.framework import shorten
-
-    return shorten(json.dumps(value, sort_keys=True), 200)
