@@ -541,3 +541,10 @@ def test_run_and_replay_print_words_and_nothing_on_stderr(taught: Path, tmp_path
         "│ measures      │ collisions 0.0, steps 5.0          │",
         "│ start         │ x 40.0, y 30.0, heading 0.7854     │",
         "│ end           │ x 43.571, y 33.511, heading 0.7722 │"]
+
+
+def test_check_counts_with_the_right_plurals(taught: Path, tmp_path: Path) -> None:
+    assert out(taught, "check") == "22 events, 2 sessions, 2 memories checked: OK\n"
+    one = tmp_path / "one.db"
+    out(one, "session", "new", "d", "--robot", "robota")
+    assert out(one, "check") == "1 event, 1 session, 1 memory checked: OK\n"

@@ -95,8 +95,8 @@ def check(ctx: typer.Context, as_json: JsonFlag = False) -> None:
         print_json(report.to_dict())
     else:
         console.print(
-            f"{report.events} events, {report.sessions} sessions, "
-            f"{report.projections} memories checked: "
+            f"{count(report.events, 'event')}, {count(report.sessions, 'session')}, "
+            f"{count(report.projections, 'memory', 'memories')} checked: "
             + ("OK" if report.ok else count(len(report.problems), "problem"))
         )
         for problem in report.problems[:20]:
