@@ -548,3 +548,19 @@ def test_check_counts_with_the_right_plurals(taught: Path, tmp_path: Path) -> No
     one = tmp_path / "one.db"
     out(one, "session", "new", "d", "--robot", "robota")
     assert out(one, "check") == "1 event, 1 session, 1 memory checked: OK\n"
+
+
+def test_a_missing_episode_is_named_with_what_there_is(taught: Path) -> None:
+    assert refused(taught, "episodes", "drop", "k", "9") == \
+        "Error: session 'k' has no episode 9 (it has only episode 1)\n"
+
+
+def test_a_mistyped_session_is_answered_with_the_names_like_it(taught: Path) -> None:
+    assert refused(taught, "status", "kk") == \
+        "Error: no session named 'kk' (did you mean 'k'?)\n"
+    assert refused(taught, "memory", "show", "dd", "Avoid") == \
+        "Error: no session named 'dd' (did you mean 'd'?)\n"
+    assert refused(taught, "status", "zzz") == "Error: no session named 'zzz'\n"
+    shown = cli(taught, "drama", "show", "dd", "--json")
+    assert json.loads(shown.stderr) == {"error": "no session named 'dd' (did you mean 'd'?)",
+                                        "exit_code": 1, "type": "NotFoundError"}

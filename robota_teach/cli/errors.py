@@ -11,7 +11,7 @@ from typing import Any
 
 from typer._click.exceptions import ClickException, UsageError
 
-from robota_teach.core.errors import RobotaTeachError
+from robota_teach.core.errors import NotFoundError, RobotaTeachError
 from robota_teach.storage.messages import damaged_message, first_line, mask_credentials
 
 
@@ -24,7 +24,30 @@ def describe_error(exc: BaseException, ctx: Any) -> tuple[str, int] | None:
     if described is None:
         return None
     message, code = described
+    if isinstance(exc, NotFoundError):
+        message += _close_sessions(message, ctx)
     return mask_credentials(message, target), code
+
+
+def _close_sessions(message: str, ctx: Any) -> str:
+    """`` (did you mean 'k1'?)`` after ``no session named 'k'`` when the database the command
+    opened has sessions named like it; empty otherwise."""
+    import re
+    from difflib import get_close_matches
+
+    from robota_teach.core.wording import one_of
+
+    missing = re.fullmatch(r"no session named '(.+)'", message)
+    root = ctx.find_root() if ctx is not None else None
+    store = root.obj.get("store") if root is not None and isinstance(root.obj, dict) else None
+    if missing is None or store is None:
+        return ""
+    try:
+        names = [info.name for info in store.list_sessions()]
+    except Exception:  # noqa: BLE001  (a suggestion must never hide the error itself)
+        return ""
+    close = get_close_matches(missing.group(1), names, n=3)
+    return f" (did you mean {one_of([repr(name) for name in close])}?)" if close else ""
 
 
 def _describe(exc: BaseException, target: str | None) -> tuple[str, int] | None:

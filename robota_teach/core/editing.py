@@ -36,7 +36,8 @@ def chosen_episodes(found: Sequence[Episode], numbers: Iterable[int], session: s
     wanted = sorted(set(numbers))
     if not wanted:
         raise ValidationError("name at least one episode number")
-    known = f"it has episodes 1 to {len(found)}" if found else "it has no episodes yet"
+    known = ("it has no episodes yet" if not found else "it has only episode 1"
+             if len(found) == 1 else f"it has episodes 1 to {len(found)}")
     for n in wanted:
         if not 1 <= n <= len(found):
             raise NotFoundError(f"session {session!r} has no episode {n} ({known})")
