@@ -64,9 +64,9 @@ def test_status_shows_a_khepera_now_and_draws_its_world(db_path: Path, tmp_path:
         "  Avoid            task      2 rows, k 1, 0 goals, top weights: none",
         "last events:",
         '        3  PrimitiveMoulded       tick      3  action="turn_left" continuous=false '
-        'executed=["turn_left"]',
+        'executed=["turn_left"] pose=[40.0,30.0,0.7853981633974483]',
         '        4  PrimitiveMoulded       tick      6  action="turn_left" continuous=false '
-        'executed=["turn_left"]',
+        'executed=["turn_left"] pose=[39.998073690547926,29.997899030046717,0.8720825479172536]',
         f"figure written to {figure}"]
     assert figure.stat().st_size > 5000
     data = json.loads(ok(db_path, "status", "k", "--json"))

@@ -108,14 +108,14 @@ competences:
   Avoid            task      7 rows, k 1, 1 goal, top weights: repulsive_force 1.38, repulsive_angle 1.38
 last events:
         2  LearningStarted        tick      0  level="task" label="Avoid"
-        3  PrimitiveMoulded       tick      3  action="forward" continuous=false executed=["forward"]
-        4  PrimitiveMoulded       tick      6  action="forward" continuous=false executed=["forward"]
+        3  PrimitiveMoulded       tick      3  action="forward" continuous=false executed=["forward"] pose=[40.0,30.0,0.7853981633974483]
+        4  PrimitiveMoulded       tick      6  action="forward" continuous=false executed=["forward"] pose=[40.73485351836686,30.730999228276307,0.7801394070632823]
         5  ScaffoldChanged        tick      6  change="robot_moved" details={"heading":1.5707963267948966,"x":40.0,"y":42.0}
-        6  PrimitiveMoulded       tick      9  action="forward" continuous=false executed=["forward"]
-        7  PrimitiveMoulded       tick     12  action="forward" continuous=false executed=["forward"]
-        8  PrimitiveMoulded       tick     15  action="turn_left" continuous=false executed=["turn_left"]
-        9  PrimitiveMoulded       tick     18  action="turn_left" continuous=false executed=["turn_left"]
-       10  GoalMarked             tick     18
+        6  PrimitiveMoulded       tick      9  action="forward" continuous=false executed=["forward"] pose=[40.0,42.0,1.5707963267948966]
+        7  PrimitiveMoulded       tick     12  action="forward" continuous=false executed=["forward"] pose=[40.00172846607407,42.9761547466563,1.5672549533117524]
+        8  PrimitiveMoulded       tick     15  action="turn_left" continuous=false executed=["turn_left"] pose=[40.00671076823805,44.01228181614958,1.564720610038477]
+        9  PrimitiveMoulded       tick     18  action="turn_left" continuous=false executed=["turn_left"] pose=[40.006715374835004,44.01215868120845,1.651659096105913]
+       10  GoalMarked             tick     18  pose=[40.0064645688836,44.01415218978128,1.7402410693721597]
        11  LearningStopped        tick     18  label="Avoid"
 """
 
