@@ -93,7 +93,7 @@ def test_a_hand_taught_task_is_judged_by_its_goal_and_collisions(hand_taught: Pa
     assert good["criterion"] == bad["criterion"] == "goal-without-collision"
     assert good["successes"] == 20 and good["collisions"] == 0, good["failures"]
     assert bad["successes"] == 5 and bad["collisions"] == 15, bad  # drove on into things
-    assert {f["reason"] for f in bad["failures"]} == {"1 collision(s)"}
+    assert {f["reason"] for f in bad["failures"]} == {"1 collision"}
     asked = evaluated(hand_taught, "good", "--world", cramped, "--criterion",
                       "goal-without-collision")
     assert asked == good
