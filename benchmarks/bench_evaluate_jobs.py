@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import tempfile
 import time
@@ -51,6 +52,8 @@ def main() -> None:
           f"--jobs {args.jobs} median {many:.2f} s (first call, starting the workers, "
           f"{warm:.2f} s)")
     print(f"speed-up {one / many:.2f}x (goal >= 1.7x on 2 cores); results byte-identical")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"load average at the end {load} on {os.cpu_count()} cores (other work shares them)")
 
 
 if __name__ == "__main__":
