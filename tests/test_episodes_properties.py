@@ -1,13 +1,18 @@
 """Property test: any mix of teaching, drops, restores, undos and redos keeps episodes sound.
 
 Random Khepera streams (learning episodes with moulds, goals, scaffolds, k settings) are edited
-by random operations planned by ``core.editing``. After every operation: episode numbers and
-starts never change, every event belongs to at most one episode, dropped episodes are wholly
-left out, the memory folds without error, and undo followed by redo gives the memory back.
+by random operations planned by ``core.editing`` with the memory fold to check against (some
+episodes mould an earlier competence, so a drop can break a later one). After every operation:
+episode numbers and starts never change, every event belongs to at most one episode, dropped
+episodes are wholly left out, the memory folds without error (an edit that would break it is
+refused, never stored), and undo followed by redo gives the memory back.
+
+``EXAMPLES`` (environment) runs more examples than the suite's default, to hunt for cases.
 """
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from hypothesis import HealthCheck, given, settings
@@ -18,15 +23,36 @@ from robota_teach.core import editing
 from robota_teach.core.episodes import episodes_of
 from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.events import StoredEvent, canonical_json
+from robota_teach.core.khepera.events import (
+    LearningStarted,
+    LearningStopped,
+    PrimitiveMoulded,
+)
 from robota_teach.core.projection import fold
 from robota_teach.core.retraction import Retractions
 from robota_teach.core.session import SessionStarted
-from tests.test_fold_equivalence import episode
+from tests.test_fold_equivalence import STATE, episode
 
 OPERATIONS = st.lists(
     st.tuples(st.sampled_from(["undo", "redo", "drop", "restore", "teach"]),
               st.integers(1, 6)),
     min_size=1, max_size=12)
+EXAMPLES = int(os.environ.get("EXAMPLES", "80"))
+
+
+@st.composite
+def using_find(draw: st.DrawFn) -> list[Any]:
+    """A behaviour episode that moulds the task Find as one of its actions."""
+    actions = draw(st.lists(st.sampled_from(["Find", "forward", "turn_left"]), min_size=1,
+                            max_size=3))
+    return [LearningStarted("behaviour", "Seek"), PrimitiveMoulded("Find", False, draw(STATE)),
+            *[PrimitiveMoulded(a, False, draw(STATE)) for a in actions],
+            LearningStopped("Seek")]
+
+
+TAUGHT = st.lists(episode(), min_size=1, max_size=3).flatmap(
+    lambda eps: st.just(eps) | st.lists(using_find(), max_size=1).map(
+        lambda more: eps + more if any(e[0].label == "Find" for e in eps) else eps))
 
 
 def append(stream: list[StoredEvent], events: list[Any]) -> None:
@@ -43,13 +69,13 @@ def memory(stream: list[StoredEvent]) -> str:
 def apply(stream: list[StoredEvent], op: str, n: int, more: list[Any]) -> None:
     try:
         if op == "undo":
-            append(stream, [editing.plan_undo(stream, "s")[1]])
+            append(stream, [editing.plan_undo(stream, "s", ADAPTER)[1]])
         elif op == "redo":
-            append(stream, [editing.plan_redo(stream, "s")[1]])
+            append(stream, [editing.plan_redo(stream, "s", ADAPTER)[1]])
         elif op == "drop":
-            append(stream, editing.plan_drop(stream, [n], "s")[1])
+            append(stream, editing.plan_drop(stream, [n], "s", adapter=ADAPTER)[1])
         elif op == "restore":
-            append(stream, editing.plan_restore(stream, [n], "s")[1])
+            append(stream, editing.plan_restore(stream, [n], "s", ADAPTER)[1])
         else:
             if Retractions.of(stream).covers(stream[-1]) or _learning(stream):
                 return  # teach only from a clean end (the CLI would refuse otherwise)
@@ -62,8 +88,8 @@ def _learning(stream: list[StoredEvent]) -> bool:
     return fold(ADAPTER, stream).hierarchy.active is not None
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(episode(), min_size=1, max_size=3), OPERATIONS, st.lists(episode(), max_size=3))
+@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(TAUGHT, OPERATIONS, st.lists(episode(), max_size=3))
 def test_edits_keep_episodes_stable_and_memories_valid(taught, operations, later) -> None:
     stream: list[StoredEvent] = []
     append(stream, [SessionStarted("s", "khepera", 1)])
@@ -86,8 +112,8 @@ def test_edits_keep_episodes_stable_and_memories_valid(taught, operations, later
                 assert all(retractions.covers(e) for e in episode_.members)
         state = memory(stream)  # folds without a ValidationError
         if op == "undo" and len(stream) > before:
-            append(stream, [editing.plan_redo(stream, "s")[1]])
+            append(stream, [editing.plan_redo(stream, "s", ADAPTER)[1]])
             redone = memory(stream)
-            append(stream, [editing.plan_undo(stream, "s")[1]])
+            append(stream, [editing.plan_undo(stream, "s", ADAPTER)[1]])
             assert memory(stream) == state
             assert redone == memory(stream[:before])

@@ -18,10 +18,13 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from robota_teach.app.projections import adapter_for
 from robota_teach.core import editing
 from robota_teach.core.episodes import episodes_of
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
+from robota_teach.core.projection import FoldAdapter
+from robota_teach.core.session import SessionStarted
 from robota_teach.storage.store import EventStore
 
 Append = Callable[[Sequence[DomainEvent]], list[StoredEvent]]
@@ -64,7 +67,8 @@ def drop(store: EventStore, session: str, numbers: Iterable[int], reason: str = 
          append: Append | None = None) -> Edit:
     """Leave episodes out of the session's memory (refused: unknown, in progress, dropped)."""
     stream = teaching_stream(store, session)
-    chosen, events = editing.plan_drop(stream, numbers, session, reason)
+    chosen, events = editing.plan_drop(stream, numbers, session, reason,
+                                     _adapter(stream))
     stored = _append(store, session, stream, events, append)
     return Edit(session, "drop", stored, {"episodes": [e.number for e in chosen],
                                           "summaries": [e.summary for e in chosen]})
@@ -74,7 +78,7 @@ def restore(store: EventStore, session: str, numbers: Iterable[int],
             append: Append | None = None) -> Edit:
     """Bring dropped episodes back (refused: unknown, not dropped, shares a retraction)."""
     stream = teaching_stream(store, session)
-    chosen, events = editing.plan_restore(stream, numbers, session)
+    chosen, events = editing.plan_restore(stream, numbers, session, _adapter(stream))
     stored = _append(store, session, stream, events, append)
     return Edit(session, "restore", stored, {"episodes": [e.number for e in chosen],
                                              "summaries": [e.summary for e in chosen]})
@@ -83,7 +87,7 @@ def restore(store: EventStore, session: str, numbers: Iterable[int],
 def undo(store: EventStore, session: str, append: Append | None = None) -> Edit:
     """Retract the last act that still counts; refused once back at the session's start."""
     stream = teaching_stream(store, session)
-    act, event = editing.plan_undo(stream, session)
+    act, event = editing.plan_undo(stream, session, _adapter(stream))
     stored = _append(store, session, stream, [event], append)
     return Edit(session, "undo", stored, {"act": act.to_dict()})
 
@@ -91,10 +95,16 @@ def undo(store: EventStore, session: str, append: Append | None = None) -> Edit:
 def redo(store: EventStore, session: str, append: Append | None = None) -> Edit:
     """Restore the latest undo, while no act has been taught since."""
     stream = teaching_stream(store, session)
-    retraction, event = editing.plan_redo(stream, session)
+    retraction, event = editing.plan_redo(stream, session, _adapter(stream))
     stored = _append(store, session, stream, [event], append)
     return Edit(session, "redo", stored, {"act": retraction.reason.removeprefix("undo "),
                                           "retraction_position": retraction.position})
+
+
+def _adapter(stream: list[StoredEvent]) -> FoldAdapter | None:
+    """The memory fold an edit's result must pass (see ``core.editing.check_folds``)."""
+    started = stream[0].event
+    return adapter_for(started.robot) if isinstance(started, SessionStarted) else None
 
 
 def _append(store: EventStore, session: str, stream: list[StoredEvent],

@@ -46,7 +46,8 @@ def regenerate(stored: Sequence[StoredEvent], progress: Progress | None = None,
     for n, item in enumerate(stored[1:], start=2):
         before = len(session.new_events)
         if isinstance(item.event, BOOKKEEPING):  # which earlier events count has changed
-            session.refold(stored[:n])
+            if n == len(stored) or not isinstance(stored[n].event, BOOKKEEPING):
+                session.refold(stored[:n])  # once a run (one drop: retractions valid together)
         else:
             _reissue(session, item)
         produced = _as_recorded(session.new_events[before:], item)

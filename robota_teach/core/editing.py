@@ -12,15 +12,30 @@ live teaching session's own append).
   again walks back act by act, skipping what was dropped or undone already.
 - A redo restores the latest undo still in force, as long as no act was taught after it
   (teaching on after an undo forgets what could be redone, as in any editor).
+
+Given the robot's memory fold (``adapter``), each plan also folds the session as it would be
+after the edit and refuses an edit that leaves no valid session: an episode restored while
+an earlier one is open again because its learn stop was undone, a competence dropped while a
+later one moulds it as an action, a sequence dropped down to no steps. The message names the
+first event that would no longer fold, and why.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from robota_teach.core.episodes import Act, Episode, acts_of, episodes_of, is_act_start, ranges
-from robota_teach.core.errors import NotFoundError, ValidationError
-from robota_teach.core.events import StoredEvent
+from robota_teach.core.episodes import (
+    Act,
+    Episode,
+    acts_of,
+    describe_act,
+    episodes_of,
+    is_act_start,
+    ranges,
+)
+from robota_teach.core.errors import NotFoundError, RobotaTeachError, ValidationError
+from robota_teach.core.events import DomainEvent, StoredEvent
+from robota_teach.core.projection import FoldAdapter
 from robota_teach.core.retraction import (
     EventsRetracted,
     Retraction,
@@ -45,7 +60,8 @@ def chosen_episodes(found: Sequence[Episode], numbers: Iterable[int], session: s
 
 
 def plan_drop(events: Sequence[StoredEvent], numbers: Iterable[int], session: str,
-              reason: str = "") -> tuple[list[Episode], list[EventsRetracted]]:
+              reason: str = "", adapter: FoldAdapter | None = None
+              ) -> tuple[list[Episode], list[EventsRetracted]]:
     found = episodes_of(events)
     chosen = chosen_episodes(found, numbers, session)
     for episode in chosen:
@@ -59,6 +75,7 @@ def plan_drop(events: Sequence[StoredEvent], numbers: Iterable[int], session: st
     planned = [retraction_for(run, reason or f"episode {episode.number} dropped")
                for episode in chosen
                for run in ranges(events, episode.members, skip=retractions.covers)]
+    check_folds(events, planned, adapter, f"dropping {_episodes(chosen)}")
     return chosen, planned
 
 
@@ -67,7 +84,8 @@ def _how_to_finish(events: Sequence[StoredEvent]) -> str:
     return " (learn stop)" if robot == "khepera" else " (wait past the memory span)"
 
 
-def plan_restore(events: Sequence[StoredEvent], numbers: Iterable[int], session: str
+def plan_restore(events: Sequence[StoredEvent], numbers: Iterable[int], session: str,
+                 adapter: FoldAdapter | None = None
                  ) -> tuple[list[Episode], list[RetractionRestored]]:
     found = episodes_of(events)
     chosen = chosen_episodes(found, numbers, session)
@@ -86,7 +104,9 @@ def plan_restore(events: Sequence[StoredEvent], numbers: Iterable[int], session:
             raise ValidationError(
                 f"the retraction at position {retraction.position} also leaves out episode "
                 f"{others[0]}; restore both together, or use `restore`")
-    return chosen, [RetractionRestored(r.version) for r in targets]
+    planned = [RetractionRestored(r.version) for r in targets]
+    check_folds(events, planned, adapter, f"restoring {_episodes(chosen)}")
+    return chosen, planned
 
 
 def last_act(events: Sequence[StoredEvent]) -> Act | None:
@@ -98,7 +118,8 @@ def last_act(events: Sequence[StoredEvent]) -> Act | None:
     return None
 
 
-def plan_undo(events: Sequence[StoredEvent], session: str) -> tuple[Act, EventsRetracted]:
+def plan_undo(events: Sequence[StoredEvent], session: str, adapter: FoldAdapter | None = None
+              ) -> tuple[Act, EventsRetracted]:
     act = last_act(events)
     if act is None:
         raise ValidationError(
@@ -107,7 +128,9 @@ def plan_undo(events: Sequence[StoredEvent], session: str) -> tuple[Act, EventsR
     retractions = Retractions.of(events)
     kept = [e for e in act.members if not retractions.covers(e)]
     inside = [e for e in events if kept[0].version <= e.version <= kept[-1].version]
-    return act, retraction_for(inside, f"undo {act.description}", undo=True)
+    planned = retraction_for(inside, f"undo {act.description}", undo=True)
+    check_folds(events, [planned], adapter, f"undoing {act.description}")
+    return act, planned
 
 
 def redoable(events: Sequence[StoredEvent]) -> list[Retraction]:
@@ -127,11 +150,59 @@ def redoable(events: Sequence[StoredEvent]) -> list[Retraction]:
     return [active[v] for v in stack if v in active]
 
 
-def plan_redo(events: Sequence[StoredEvent], session: str
+def plan_redo(events: Sequence[StoredEvent], session: str, adapter: FoldAdapter | None = None
               ) -> tuple[Retraction, RetractionRestored]:
     stack = redoable(events)
     if not stack:
         raise ValidationError(
             f"nothing to redo in session {session!r}: redo brings back what undo took, until "
             "teaching goes on")
-    return stack[-1], RetractionRestored(stack[-1].version)
+    planned = RetractionRestored(stack[-1].version)
+    check_folds(events, [planned], adapter,
+                f"redoing {stack[-1].reason.removeprefix('undo ')}")
+    return stack[-1], planned
+
+
+# ---- the result must fold ------------------------------------------------------------------
+
+def check_folds(events: Sequence[StoredEvent], planned: Sequence[DomainEvent],
+                adapter: FoldAdapter | None, doing: str) -> None:
+    """Refuse ``planned`` (retractions or restores to append to ``events``) when the session
+    they leave does not fold with ``adapter`` (no adapter: nothing to check).
+
+    The fold runs from the session's start: whether an event folds depends on all before it.
+    """
+    if adapter is None:
+        return
+    stream = [*events, *_as_stored(events[-1], planned)]
+    retractions = Retractions.of(stream)
+    state = adapter.start()
+    for stored in stream:
+        if not retractions.kept(stored):
+            continue
+        try:
+            state = adapter.apply(state, stored)
+        except (RobotaTeachError, ValueError) as exc:
+            raise ValidationError(
+                f"{doing} would leave no valid session: its {describe_act(stored.event)} at "
+                f"position {stored.position} would fail ({exc}){_hint(planned)}") from exc
+
+
+def _as_stored(last: StoredEvent, planned: Sequence[DomainEvent]) -> list[StoredEvent]:
+    """``planned`` as the store would number them after ``last``."""
+    return [StoredEvent(last.position + n, last.stream, last.version + n, e.event_type,
+                        e.schema_version, last.tick, last.recorded_at, e)
+            for n, e in enumerate(planned, start=1)]
+
+
+def _hint(planned: Sequence[DomainEvent]) -> str:
+    if any(isinstance(e, RetractionRestored) for e in planned):
+        return "; first redo or restore what was undone or dropped before it"
+    return "; drop or undo what depends on it first"
+
+
+def _episodes(chosen: Sequence[Episode]) -> str:
+    numbers = [str(e.number) for e in chosen]
+    if len(numbers) == 1:
+        return f"episode {numbers[0]}"
+    return f"episodes {', '.join(numbers[:-1])} and {numbers[-1]}"
