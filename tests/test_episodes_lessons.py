@@ -53,5 +53,8 @@ def test_dropping_a_lesson_demonstration_keeps_the_session_sound(db_path) -> Non
     assert cli(db_path, "episodes", "drop", "robota-sequences", "3").exit_code == 0
     run = cli(db_path, "run", "robota-sequences", "--trigger", "key:3", "--json")
     assert json.loads(run.stdout)["retrieved"] == [], "key 3's only demonstration is gone"
+    evaluation = json.loads(cli(db_path, "evaluate", "robota-sequences", "--json").stdout)
+    assert [i["item"] for i in evaluation["items"]] == [f"sequence {n}" for n in
+                                                         (1, 2, 4, 5, 6, 7, 8)]
     assert cli(db_path, "replay", "robota-sequences", "--verify").exit_code == 0
     assert cli(db_path, "check").exit_code == 0

@@ -19,9 +19,11 @@ import numpy as np
 from robota_teach.app.lessons import read_lesson_text
 from robota_teach.app.live_robota import RobotaLive
 from robota_teach.app.live_session import create_session
+from robota_teach.app.robota_memory import LearnedNetwork
 from robota_teach.core.drama import DEFAULT_PRESET, DramaParams, check_knowledge
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.events import NewEvent
+from robota_teach.core.retraction import Retractions, effective_events
 from robota_teach.core.robota import network, units
 from robota_teach.core.robota.evaluation import evaluate as evaluate_goals
 from robota_teach.core.robota.evaluation import goals
@@ -116,6 +118,7 @@ def run_lesson(
         create_session(store, world.started, world.log[1:], world.to_state)
         count = len(world.log)
         timed = [(e.event, e.tick) for e in world.log]
+        memory = None
     else:
         live = open_live(store, name)
         world = live.world
@@ -124,10 +127,13 @@ def run_lesson(
                                   f"{name!r} has {world.keys}")
         use_seed = existing.seed if seed is None else seed
         rng = np.random.default_rng([use_seed, live.version])
-        effort, stored = live.teach_with(lambda doll: teach(doll, lesson, rng, progress))
+        memory = _memory_of(store, name, world)
+        effort, stored = live.teach_with(
+            lambda doll: teach(doll, lesson, rng, progress, memory=memory))
         count = len(stored)
-        timed = [(e.event, e.tick) for e in store.read_stream(name)]
-    result = evaluate_goals(world.net, world.keys, goals(timed, _memory(world)))
+        timed = [(e.event, e.tick) for e in effective_events(store.read_stream(name))]
+    net = world.net if memory is None else learned_network(store, name)
+    result = evaluate_goals(net, world.keys, goals(timed, _memory(world)))
     return {
         "session": name, "lesson": lesson.name, "robot": "robota", "seed": use_seed,
         "effort": effort, "events": count,
@@ -156,6 +162,16 @@ def learned_network(store: EventStore, session: str) -> Any:
     from robota_teach.app.drama_memory import network_at
 
     return network_at(store, session)[0]
+
+
+def _memory_of(store: EventStore, name: str, world: RobotaWorld) -> LearnedNetwork | None:
+    """What a lesson taught on in session ``name`` checks with: the doll's own network, unless
+    retractions leave some of what it saw out of the memory (then the memory's network)."""
+    if not Retractions.of(store.read_stream(name)).active:
+        return None  # the doll's network is the memory's, byte for byte
+    from robota_teach.app.database import projections_of
+
+    return LearnedNetwork(projections_of(store).state_at(name)[0], world)
 
 
 def _memory(world: RobotaWorld) -> int:
@@ -224,7 +240,7 @@ def run_events(performer: RobotaWorld) -> list[NewEvent]:
 
 def evaluate(store: EventStore, session: str) -> dict[str, Any]:
     world = open_live(store, session).world
-    timed = [(s.event, s.tick) for s in store.read_stream(session)]
+    timed = [(s.event, s.tick) for s in effective_events(store.read_stream(session))]
     result = evaluate_goals(learned_network(store, session), world.keys,
                             goals(timed, _memory(world)))
     return {"session": session, **result}

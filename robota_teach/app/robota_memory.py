@@ -8,6 +8,7 @@ from typing import Any
 from robota_teach.core.drama import Drama
 from robota_teach.core.events import StoredEvent
 from robota_teach.core.robota import fold
+from robota_teach.sim.robota.world import RobotaWorld
 
 
 class RobotaMemoryAdapter:
@@ -52,3 +53,24 @@ def network_of(state: fold.FoldState) -> Drama:
                              list(state.pending), motor_inputs=state.motor_inputs)
     fold.flush(settled)
     return settled.net
+
+
+class LearnedNetwork:
+    """The memory's network while a scripted teacher acts on a live doll: the memory when
+    teaching began (``state``, left as is), with the doll's events recorded since folded in.
+
+    Calling it gives the network as the memory will have it once the events are appended:
+    what a lesson's checks retrieve from in a session with dropped demonstrations, whose doll
+    still carries them.
+    """
+
+    def __init__(self, state: fold.FoldState, world: RobotaWorld) -> None:
+        self.state = ADAPTER.load(ADAPTER.dump(state))
+        self.world = world
+        self.seen = len(world.log)
+
+    def __call__(self) -> Drama:
+        for new in self.world.log[self.seen:]:
+            fold.apply_event(self.state, new.event, new.tick)
+        self.seen = len(self.world.log)
+        return network_of(self.state)

@@ -7,6 +7,10 @@ item is verified with learning paused (the paper's check press); teaching stops 
 right. Rounds rather than one item at a time, because the noise of later items can erode what
 earlier ones taught: checking everything each round catches that. ``trials`` overrides the
 lesson with a fixed number of unchecked rounds (for the accuracy-vs-trials curve).
+
+A check retrieves from the doll's own network, or from ``memory()`` when given: the network
+the session's memory has (a session with dropped demonstrations remembers less than the doll
+it drives saw).
 """
 
 from __future__ import annotations
@@ -34,11 +38,13 @@ from robota_teach.sim.robota.demonstrator import noisy_trial
 from robota_teach.sim.robota.world import RobotaWorld
 
 Progress = Callable[[str, int, int], None]
+Memory = Callable[[], Any]  # the network checks retrieve from
 
 
 def teach(
     world: RobotaWorld, lesson: Lesson, rng: np.random.Generator,
     progress: Progress | None = None, trials: int | None = None, noise: float | None = None,
+    memory: Memory | None = None,
 ) -> dict[str, Any]:
     plan = lesson.teaching
     rate = plan.noise if noise is None else noise
@@ -58,7 +64,8 @@ def teach(
             _demonstrate(world, lesson, item, rng, rate, per_item[item.name])
         if trials is not None or not plan.check:
             continue
-        failing = [item for item in lesson.items if not _checked(world, item, round_no)]
+        failing = [item for item in lesson.items
+                   if not _checked(world, item, round_no, memory)]
         todo = list(lesson.items) if round_no < plan.min_trials else failing
         if not todo:
             break
@@ -93,16 +100,17 @@ def _demonstrate(
     world.act(TicksWaited(max(lesson.teaching.pause, network.memory_ticks(world.net) + 1)))
 
 
-def _checked(world: RobotaWorld, item: Item, round_no: int) -> bool:
-    retrieved = check(world, item)
+def _checked(world: RobotaWorld, item: Item, round_no: int, memory: Memory | None) -> bool:
+    retrieved = check(world, item, None if memory is None else memory())
     ok = score(item.targets, item.delays, retrieved, item.kind).correct
     world.act(RetrievalChecked(item.name, item.trigger, ok,
                                tuple(unit for _t, unit in retrieved), round_no))
     return ok
 
 
-def check(world: RobotaWorld, item: Item) -> list[tuple[int, str]]:
-    return retrieve(world.net, trigger_units(item.trigger, world.keys))
+def check(world: RobotaWorld, item: Item, net: Any = None) -> list[tuple[int, str]]:
+    """Retrieve ``item``'s trigger from ``net`` (default: the doll's own network)."""
+    return retrieve(world.net if net is None else net, trigger_units(item.trigger, world.keys))
 
 
 def _presses(world: RobotaWorld) -> int:
