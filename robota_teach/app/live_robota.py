@@ -15,6 +15,7 @@ from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import DomainEvent, StoredEvent
 from robota_teach.core.robota import units
 from robota_teach.core.robota.events import (
+    DERIVED,
     ConnectionsErased,
     DemonstratorMoved,
     DollTilted,
@@ -25,7 +26,7 @@ from robota_teach.core.robota.events import (
     TicksWaited,
 )
 from robota_teach.core.session import SessionStarted
-from robota_teach.sim.robota.world import DERIVED, ReplayMismatchError, RobotaWorld
+from robota_teach.sim.robota.world import ReplayMismatchError, RobotaWorld
 
 MAX_WAIT = 10_000_000
 T = TypeVar("T")

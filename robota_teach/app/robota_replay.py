@@ -11,7 +11,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from robota_teach.core.events import NewEvent, StoredEvent
-from robota_teach.sim.robota.world import DERIVED, RobotaWorld
+from robota_teach.core.robota.events import DERIVED
+from robota_teach.sim.robota.world import RobotaWorld
 
 Progress = Callable[[str, int, int], None]
 Observer = Callable[[StoredEvent, Callable[[], dict[str, Any]]], None]

@@ -49,28 +49,23 @@ from robota_teach.core.khepera.events import (
 from robota_teach.core.knn.events import MemoryTableImported
 from robota_teach.core.retraction import BOOKKEEPING, Retractions
 from robota_teach.core.robota.events import (
-    ActuatorChanged,
+    DERIVED,
+    INERT,
+    NETWORK_EDITS,
+    SENSOR_ACTS,
     ConnectionsErased,
     DemonstratorMoved,
     DollTilted,
     ItemDemonstrated,
     KeyPressed,
     KnowledgeLoaded,
-    LessonCompleted,
-    RetrievalChecked,
     SensorChanged,
-    SoundPlayed,
     SoundRecorded,
     SwitchTouched,
     TicksWaited,
 )
 from robota_teach.core.session import SessionStarted
 
-SENSOR_ACTS = (KeyPressed, SwitchTouched, DollTilted, DemonstratorMoved)
-DETECTED = (SensorChanged, ActuatorChanged, SoundPlayed)
-NETWORK_EDITS = (ConnectionsErased, KnowledgeLoaded)
-# Robota events no memory is folded from: they may sit inside a retracted range harmlessly.
-INERT = (TicksWaited, SoundRecorded, ItemDemonstrated, RetrievalChecked, LessonCompleted)
 SETUP = (ScaffoldChanged, CompetenceExecuted)
 KHEPERA_ACTS = (LearningStarted, LearningStopped, PrimitiveMoulded, GoalMarked,
                 NegativeExampleMarked, ScaffoldChanged, CompetenceExecuted, MemoryKSet,
@@ -253,7 +248,7 @@ def _robota_episodes(events: Sequence[StoredEvent], span: int) -> list[Episode]:
             waits = []
             groups[-1].append(stored)
             last_act = stored.tick
-        elif groups and isinstance(ev, (*DETECTED, ItemDemonstrated)):
+        elif groups and isinstance(ev, (*DERIVED, ItemDemonstrated)):
             groups[-1].append(stored)
         elif groups and isinstance(ev, (TicksWaited, SoundRecorded)):
             waits.append(stored)
@@ -370,7 +365,7 @@ def _robota_acts(events: Sequence[StoredEvent]) -> list[Act]:
             collecting = isinstance(ev, SENSOR_ACTS)
         elif isinstance(ev, BOOKKEEPING):
             collecting = False
-        elif collecting and isinstance(ev, DETECTED):
+        elif collecting and isinstance(ev, DERIVED):
             acts[-1].append(stored)
     return [Act(tuple(a), describe_act(a[0].event)) for a in acts]
 

@@ -153,3 +153,19 @@ class RetrievalChecked(DomainEvent):
 class LessonCompleted(DomainEvent):
     lesson: str
     effort: dict[str, Any] = field(default_factory=dict)
+
+
+# ---- groupings: what the doll, its replay and its episodes each make of the events --------
+
+SENSOR_ACTS = (KeyPressed, SwitchTouched, DollTilted, DemonstratorMoved)
+"""The demonstrator's acts on the doll's body (each takes a tick; an episode is made of them)."""
+TIMED_ACTS = (*SENSOR_ACTS, SoundRecorded)
+"""Acts that take a tick of the doll's time."""
+NETWORK_EDITS = (ConnectionsErased, KnowledgeLoaded)
+"""Edits of the network between ticks (they take no time)."""
+LESSON_BOOKKEEPING = (ItemDemonstrated, RetrievalChecked, LessonCompleted)
+"""A lesson's notes about what it taught and checked (they take no time, and teach nothing)."""
+DERIVED = (SensorChanged, ActuatorChanged, SoundPlayed)
+"""What the doll's detectors and loudspeaker report in answer: regenerated on replay."""
+INERT = (TicksWaited, SoundRecorded, *LESSON_BOOKKEEPING)
+"""Events no memory is folded from (a retraction may step over them harmlessly)."""

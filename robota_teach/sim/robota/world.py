@@ -27,18 +27,17 @@ from typing import Any
 from robota_teach.core.drama import Drama
 from robota_teach.core.errors import RobotaTeachError, ValidationError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent, decode, encode
-from robota_teach.core.retraction import EventsRetracted, RetractionRestored
+from robota_teach.core.retraction import BOOKKEEPING as MEMORY_EDITS  # about the memory
 from robota_teach.core.robota import fold, network
 from robota_teach.core.robota.events import (
+    DERIVED,
+    LESSON_BOOKKEEPING,
+    NETWORK_EDITS,
+    TIMED_ACTS,
     ActuatorChanged,
-    ConnectionsErased,
     DemonstratorMoved,
     DollTilted,
-    ItemDemonstrated,
     KeyPressed,
-    KnowledgeLoaded,
-    LessonCompleted,
-    RetrievalChecked,
     SensorChanged,
     SoundPlayed,
     SoundRecorded,
@@ -49,14 +48,6 @@ from robota_teach.core.robota.units import modality
 from robota_teach.core.session import SessionStarted
 from robota_teach.sim.robota.body import BitWrite, Body
 from robota_teach.sim.robota.detectors import EventDetectors
-
-SENSOR_ACTS = (KeyPressed, SwitchTouched, DollTilted, DemonstratorMoved)
-TIMED_ACTS = (*SENSOR_ACTS, SoundRecorded)
-EDITS = (ConnectionsErased, KnowledgeLoaded)
-BOOKKEEPING = (ItemDemonstrated, RetrievalChecked, LessonCompleted)
-MEMORY_EDITS = (EventsRetracted, RetractionRestored)  # about the memory, not the doll
-DERIVED = (SensorChanged, ActuatorChanged, SoundPlayed)
-
 
 STATE_FORMAT = 1
 
@@ -150,11 +141,11 @@ class RobotaWorld:
             return self.clock
         at = self.clock if tick is None else max(tick, self.clock)
         self.advance(at)
-        if isinstance(event, (*EDITS, *BOOKKEEPING)):  # take no time: recorded at once
+        if isinstance(event, (*NETWORK_EDITS, *LESSON_BOOKKEEPING)):  # recorded at once
             self.log.append(NewEvent(event, at))
         else:
             self._emit(at, event)
-        if isinstance(event, EDITS):
+        if isinstance(event, NETWORK_EDITS):
             fold.apply_event(self.fold, event, at)
         elif isinstance(event, TicksWaited):
             fold.apply_event(self.fold, event, at)
