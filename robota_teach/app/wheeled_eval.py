@@ -30,6 +30,7 @@ from robota_teach.core.wheeled.evaluation import (
     travel_delays,
 )
 from robota_teach.core.wheeled.events import (
+    DERIVED,
     LearnerSensed,
     RadioSent,
     TeacherConfigured,
@@ -40,7 +41,7 @@ from robota_teach.core.wheeled.vocabulary import Vocabulary
 from robota_teach.sim.wheeled import protocols
 from robota_teach.sim.wheeled.arena import Arena
 from robota_teach.sim.wheeled.pilot import Pilot
-from robota_teach.sim.wheeled.world import DERIVED, Sample, WheeledWorld
+from robota_teach.sim.wheeled.world import Sample, WheeledWorld
 from robota_teach.storage.store import EventStore
 
 FOLLOW_BOUND_CM = 80.0  # the follower's centre-to-centre distance to the teacher, every tick

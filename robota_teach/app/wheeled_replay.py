@@ -12,7 +12,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from robota_teach.core.events import NewEvent, StoredEvent
-from robota_teach.sim.wheeled.world import DERIVED, WheeledWorld
+from robota_teach.core.wheeled.events import DERIVED
+from robota_teach.sim.wheeled.world import WheeledWorld
 
 Progress = Callable[[str, int, int], None]
 Observer = Callable[[StoredEvent, Callable[[], dict[str, Any]]], None]

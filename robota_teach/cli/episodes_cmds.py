@@ -77,8 +77,8 @@ def restore(ctx: typer.Context, session: Session, numbers: Numbers,
 
 
 def undo(ctx: typer.Context, session: Session, as_json: JsonFlag = False) -> None:
-    """Take back the last teaching act (a mould, goal, scaffold, key press, ...); repeat to
-    walk back further. `redo` brings it back.
+    """Take back the last teaching act (a mould, goal, scaffold, key press, radio word,
+    drive, ...); repeat to walk back further. `redo` brings it back.
 
     Example: robota-teach undo k1 && robota-teach redo k1
     """

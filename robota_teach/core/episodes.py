@@ -24,6 +24,12 @@ memory span of its last act. An act is one demonstrator act with the detector ev
 caused (up to the next act), or one network edit (erase, knowledge load); waits, sound
 recordings and lesson bookkeeping change nothing learned and are not acts.
 
+**Wheeled robots** have no episodes: the learner learns from everything it senses while it
+follows the teacher robot, time passing included, not from demonstrations between pauses. An
+act is one word said (by a person or the teacher robot's planner), one silent drive command
+or one wait, with the time its command let pass and the events the robots produced meanwhile
+(up to the next act): ``undo`` and ``redo`` walk those back.
+
 A drop or an undo retracts an episode's or an act's events as a few contiguous version ranges
 (:func:`ranges`), one ``EventsRetracted`` each.
 """
@@ -35,6 +41,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from robota_teach.core.drama import DramaParams
+from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import DomainEvent, StoredEvent
 from robota_teach.core.khepera.events import (
     CompetenceExecuted,
@@ -65,6 +72,17 @@ from robota_teach.core.robota.events import (
     TicksWaited,
 )
 from robota_teach.core.session import SessionStarted
+from robota_teach.core.wheeled.events import (
+    DERIVED as WHEELED_DERIVED,
+)
+from robota_teach.core.wheeled.events import (
+    TEACHING_ACTS as WHEELED_ACTS,
+)
+from robota_teach.core.wheeled.events import (
+    LeaderDriven,
+    TimePassed,
+    WordSpoken,
+)
 
 SETUP = (ScaffoldChanged, CompetenceExecuted)
 KHEPERA_ACTS = (LearningStarted, LearningStopped, PrimitiveMoulded, GoalMarked,
@@ -111,6 +129,12 @@ class Act:
 def episodes_of(events: Sequence[StoredEvent]) -> list[Episode]:
     """Every episode of a session's stream (all its events, in order)."""
     started = _started(events)
+    if started.robot == "wheeled":
+        raise ValidationError(
+            f"session {started.name!r} is a wheeled session, which has no episodes: its "
+            "learner learns from all it senses while following, not from demonstrations "
+            "between pauses; `undo` and `redo` walk back its acts (radio, drive, wait), "
+            "`retract` leaves out any range")
     retractions = Retractions.of(events)
     if started.robot == "khepera":
         found = _khepera_episodes(events, retractions)
@@ -327,6 +351,12 @@ def describe_act(event: DomainEvent) -> str:
             return f"k {k} for {label}"
         case MemoryTableImported(competence=competence):
             return f"import {competence}"
+        case WordSpoken(word=word, speaker=speaker):
+            return f"radio {word}" if speaker == "human" else f"teacher says {word}"
+        case LeaderDriven(command=command):
+            return f"drive {command}"
+        case TimePassed(ticks=ticks):
+            return f"wait {ticks}"
     return event.event_type
 
 
@@ -334,8 +364,11 @@ def describe_act(event: DomainEvent) -> str:
 
 def acts_of(events: Sequence[StoredEvent]) -> list[Act]:
     """Every act of a session's stream, in order."""
-    if _started(events).robot == "khepera":
+    robot = _started(events).robot
+    if robot == "khepera":
         return _khepera_acts(events)
+    if robot == "wheeled":
+        return _wheeled_acts(events)
     return _robota_acts(events)
 
 
@@ -370,10 +403,31 @@ def _robota_acts(events: Sequence[StoredEvent]) -> list[Act]:
     return [Act(tuple(a), describe_act(a[0].event)) for a in acts]
 
 
+def _wheeled_acts(events: Sequence[StoredEvent]) -> list[Act]:
+    """A word, drive or wait, with the time its command let pass (a ``TimePassed`` right
+    after a word or a drive is the same command's) and the events produced up to the next."""
+    acts: list[list[StoredEvent]] = []
+    collecting = False
+    for stored in events[1:]:
+        ev = stored.event
+        same_command = (isinstance(ev, TimePassed) and collecting and len(acts[-1]) == 1
+                        and isinstance(acts[-1][0].event, WordSpoken | LeaderDriven)
+                        and acts[-1][0].version == stored.version - 1)
+        if isinstance(ev, WHEELED_ACTS) and not same_command:
+            acts.append([stored])
+            collecting = True
+        elif isinstance(ev, BOOKKEEPING):
+            collecting = False
+        elif collecting and isinstance(ev, (*WHEELED_DERIVED, TimePassed)):
+            acts[-1].append(stored)
+    return [Act(tuple(a), describe_act(a[0].event)) for a in acts]
+
+
 def is_act_start(events: Sequence[StoredEvent], stored: StoredEvent) -> bool:
     """Whether ``stored`` begins an act (so teaching went on after an undo)."""
     robot = _started(events).robot
-    heads = KHEPERA_ACTS if robot == "khepera" else (*SENSOR_ACTS, *NETWORK_EDITS)
+    heads = {"khepera": KHEPERA_ACTS, "wheeled": WHEELED_ACTS}.get(
+        robot, (*SENSOR_ACTS, *NETWORK_EDITS))
     return isinstance(stored.event, heads)
 
 

@@ -121,3 +121,12 @@ class TeacherConfigured(DomainEvent):
 
     names: tuple[str, ...]
     noise: float
+
+
+# ---- groupings ----------------------------------------------------------------------------
+
+TEACHING_ACTS = (WordSpoken, LeaderDriven, TimePassed)
+"""What a teacher does (a word, a silent drive, time passing): re-applied on replay, and what
+``undo`` walks back, each with the events it caused."""
+DERIVED = (LearnerSensed, LearnerActed, TeacherSensed, TeacherActed, RadioSent)
+"""What the robots' detectors and transmitters report in answer: regenerated on replay."""

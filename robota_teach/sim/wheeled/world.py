@@ -24,11 +24,12 @@ import numpy as np
 from robota_teach.core.drama import Drama
 from robota_teach.core.errors import RobotaTeachError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
-from robota_teach.core.retraction import EventsRetracted, RetractionRestored
+from robota_teach.core.retraction import BOOKKEEPING as MEMORY_EDITS  # about the memory
 from robota_teach.core.robota.fold import NetworkDriver
 from robota_teach.core.session import SessionStarted
 from robota_teach.core.wheeled import fold, network
 from robota_teach.core.wheeled.events import (
+    DERIVED,
     LeaderDriven,
     LearnerActed,
     LearnerSensed,
@@ -45,9 +46,6 @@ from robota_teach.sim.wheeled.arena import Arena, Pose
 from robota_teach.sim.wheeled.noise import Sending, transmit
 from robota_teach.sim.wheeled.sim import NOISE_PER_TICK, WheeledSim
 
-ACTS = (WordSpoken, LeaderDriven, TimePassed, TeacherConfigured)
-MEMORY_EDITS = (EventsRetracted, RetractionRestored)
-DERIVED = (LearnerSensed, LearnerActed, TeacherSensed, TeacherActed, RadioSent)
 PRIORITY = ("back", "stop", "turn_left", "turn_right", "move")  # two commands in one tick
 
 
