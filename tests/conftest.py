@@ -32,6 +32,16 @@ def store(db_path: Path) -> Iterator[EventStore]:
 
 
 @pytest.fixture
+def live_store(db_path: Path) -> Iterator[EventStore]:
+    """The store at ``db_path`` as the app opens it: memory projections attached, so the
+    CLI run on the same file and this store see the same memories."""
+    from robota_teach.app.database import open_store
+
+    with open_store(str(db_path)) as s:
+        yield s
+
+
+@pytest.fixture
 def pg_url() -> Iterator[str]:
     """The URL of a fresh, empty PostgreSQL database (skips when no server is configured)."""
     base = os.environ.get(PG_ENV)

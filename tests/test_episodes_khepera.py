@@ -32,12 +32,6 @@ from tests.episodes_helpers import listed, sound
 Command = Callable[[EventStore, str], object]
 
 
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
-
-
 def episode(label: str, actions: list[str], goal: bool = True) -> list[Command]:
     steps: list[Command] = [lambda s, n: khepera.learn_start(s, n, "task", label)]
     steps += [lambda s, n, a=a: khepera.mould(s, n, a) for a in actions]

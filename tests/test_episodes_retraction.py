@@ -12,7 +12,6 @@ from pathlib import Path
 import pytest
 
 from robota_teach.app import khepera
-from robota_teach.app.database import open_store
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.events import StoredEvent, canonical_json, decode
 from robota_teach.core.retraction import (
@@ -25,12 +24,6 @@ from robota_teach.core.retraction import (
 from robota_teach.core.session import SessionStarted
 from robota_teach.storage.store import EventStore, RawEvent
 from tests.cli_helpers import cli, sha256
-
-
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
 
 
 def two_episodes(store: EventStore, name: str = "k") -> None:

@@ -13,12 +13,8 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from pathlib import Path
-
-import pytest
 
 from robota_teach.app import robota
-from robota_teach.app.database import open_store
 from robota_teach.app.drama_memory import network_at
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
@@ -47,12 +43,6 @@ def wait(ticks: int) -> Act:
 DEMO_1 = [show("hand-left"), wait(10), press(2), wait(PAUSE)]
 DEMO_2 = [show("look-left"), wait(5), show("hand-right"), wait(8), press(3), wait(PAUSE)]
 DEMO_3 = [touch("mouth"), wait(6), press(4), wait(PAUSE)]
-
-
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
 
 
 def teach(store: EventStore, name: str, acts: list[Act]) -> None:

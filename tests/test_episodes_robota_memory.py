@@ -11,10 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import pytest
-
 from robota_teach.app import robota
-from robota_teach.app.database import open_store
 from robota_teach.app.drama_memory import network_at
 from robota_teach.core.robota.retrieval import retrieve
 from robota_teach.core.robota.units import trigger_units
@@ -25,12 +22,6 @@ from tests.test_episodes_robota import DEMO_1, DEMO_2, PAUSE, press, show, teach
 # key 1 taught the head's sequence; robota-sequences teaches key 1 the arms' (hand-left, -right)
 MOVES_3 = [show("hand-right"), wait(6), press(4), wait(PAUSE)]  # a key by hand needs a move
 WRONG_KEY_1 = [show("look-right"), wait(10), show("look-left"), wait(10), press(1), wait(PAUSE)]
-
-
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
 
 
 def evaluated(db: Path, session: str) -> dict:

@@ -13,7 +13,6 @@ from pathlib import Path
 import pytest
 
 from robota_teach.app import episodes, khepera
-from robota_teach.app.database import open_store
 from robota_teach.core.errors import ValidationError
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
@@ -22,12 +21,6 @@ from tests.test_episodes_khepera import memory
 
 VALID_ACTIONS = ("forward, backward, turn_right, turn_left, raise_arm, lower_arm, open_gripper, "
                  "close_gripper")
-
-
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
 
 
 def find_episode(store: EventStore, name: str) -> None:

@@ -10,12 +10,10 @@ from __future__ import annotations
 
 import json
 from collections.abc import Callable
-from pathlib import Path
 
 import pytest
 
 from robota_teach.app import wheeled
-from robota_teach.app.database import open_store
 from robota_teach.app.drama_memory import network_at
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
@@ -32,12 +30,6 @@ NO_EPISODES = ("Error: session 'w' is a wheeled session, which has no episodes: 
                "learns from all it senses while following, not from demonstrations between "
                "pauses; `undo` and `redo` walk back its acts (radio, drive, wait), `retract` "
                "leaves out any range\n")
-
-
-@pytest.fixture
-def live_store(db_path: Path):
-    with open_store(str(db_path)) as store:
-        yield store
 
 
 def teach(store: EventStore, name: str, acts: list[Act]) -> None:
