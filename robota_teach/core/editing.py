@@ -16,8 +16,8 @@ live teaching session's own append).
 Given the robot's memory fold (``adapter``), each plan also folds the session as it would be
 after the edit and refuses an edit that leaves no valid session: an episode restored while
 an earlier one is open again because its learn stop was undone, a competence dropped while a
-later one moulds it as an action, a sequence dropped down to no steps. The message names the
-first event that would no longer fold, and why.
+later one moulds it as an action (or restored without it). The message names the first event
+that would no longer fold, and why.
 """
 
 from __future__ import annotations
