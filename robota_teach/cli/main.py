@@ -56,8 +56,8 @@ _TABLE = (
     ("replay", "maintenance_cmds",
      "Re-execute a session's teaching commands in a fresh simulator, from its recorded seed."),
     ("undo", "episodes_cmds",
-     "Take back the last teaching act (a mould, goal, scaffold, key press, ...); repeat to "
-     "walk back further. `redo` brings it back."),
+     "Take back the last teaching act (a mould, goal, scaffold, key press, radio word, "
+     "drive, ...); repeat to walk back further. `redo` brings it back."),
     ("redo", "episodes_cmds",
      "Bring back the last act `undo` took, until something new is taught."),
     ("init", "store_cmds", "Create the database (or upgrade an older one in place)."),
