@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from robota_teach.app import episodes, khepera
+from robota_teach.app.live import KheperaLive
 from robota_teach.core.errors import ValidationError
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
@@ -65,14 +66,22 @@ def test_restoring_an_episode_after_the_stop_before_it_was_undone_is_refused(
     sound(db_path, "k")
 
 
-def test_a_live_session_is_refused_before_its_append_is_called(live_store) -> None:
+def test_a_live_session_refused_an_edit_teaches_on(live_store, db_path) -> None:
+    """The console's path: the edit goes through the live session's own append, which is
+    rolled back whole; the live session rebuilds itself and the next act works."""
     three_episodes(live_store)
     episodes.drop(live_store, "k", [3])
     episodes.undo(live_store, "k")
-    called = []
-    with pytest.raises(ValidationError, match="already learning 'Find'"):
-        episodes.restore(live_store, "k", [3], append=called.append)
-    assert called == []
+    live = KheperaLive.open(live_store, "k")
+    before = sha256(db_path)
+    with pytest.raises(ValidationError, match="^restoring episode 3 would leave no valid"):
+        episodes.restore(live_store, "k", [3], append=live.append_bookkeeping)
+    assert sha256(db_path) == before
+    live.mould("forward")
+    live.learn_stop()
+    assert [e["retracted"] for e in listed(db_path, "k")] == ["no", "partly", "yes"]
+    assert listed(db_path, "k")[1]["summary"] == "Find: 2 moulds, goal"
+    sound(db_path, "k")
 
 
 def test_a_competence_a_later_one_uses_cannot_be_dropped_before_it(live_store,

@@ -18,12 +18,12 @@ from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from robota_teach.app.database import projections_of
 from robota_teach.app.projections import adapter_for
 from robota_teach.core import editing
 from robota_teach.core.episodes import episodes_of
-from robota_teach.core.errors import ValidationError
+from robota_teach.core.errors import RobotaTeachError, ValidationError
 from robota_teach.core.events import DomainEvent, NewEvent, StoredEvent
-from robota_teach.core.projection import FoldAdapter
 from robota_teach.core.session import SessionStarted
 from robota_teach.storage.store import EventStore
 
@@ -67,9 +67,9 @@ def drop(store: EventStore, session: str, numbers: Iterable[int], reason: str = 
          append: Append | None = None) -> Edit:
     """Leave episodes out of the session's memory (refused: unknown, in progress, dropped)."""
     stream = teaching_stream(store, session)
-    chosen, events = editing.plan_drop(stream, numbers, session, reason,
-                                     _adapter(stream))
-    stored = _append(store, session, stream, events, append)
+    chosen, events = editing.plan_drop(stream, numbers, session, reason)
+    doing = f"dropping {editing.episodes_named(chosen)}"
+    stored = _append(store, session, stream, events, append, doing)
     return Edit(session, "drop", stored, {"episodes": [e.number for e in chosen],
                                           "summaries": [e.summary for e in chosen]})
 
@@ -78,8 +78,9 @@ def restore(store: EventStore, session: str, numbers: Iterable[int],
             append: Append | None = None) -> Edit:
     """Bring dropped episodes back (refused: unknown, not dropped, shares a retraction)."""
     stream = teaching_stream(store, session)
-    chosen, events = editing.plan_restore(stream, numbers, session, _adapter(stream))
-    stored = _append(store, session, stream, events, append)
+    chosen, events = editing.plan_restore(stream, numbers, session)
+    doing = f"restoring {editing.episodes_named(chosen)}"
+    stored = _append(store, session, stream, events, append, doing)
     return Edit(session, "restore", stored, {"episodes": [e.number for e in chosen],
                                              "summaries": [e.summary for e in chosen]})
 
@@ -87,28 +88,43 @@ def restore(store: EventStore, session: str, numbers: Iterable[int],
 def undo(store: EventStore, session: str, append: Append | None = None) -> Edit:
     """Retract the last act that still counts; refused once back at the session's start."""
     stream = teaching_stream(store, session)
-    act, event = editing.plan_undo(stream, session, _adapter(stream))
-    stored = _append(store, session, stream, [event], append)
+    act, event = editing.plan_undo(stream, session)
+    stored = _append(store, session, stream, [event], append, f"undoing {act.description}")
     return Edit(session, "undo", stored, {"act": act.to_dict()})
 
 
 def redo(store: EventStore, session: str, append: Append | None = None) -> Edit:
     """Restore the latest undo, while no act has been taught since."""
     stream = teaching_stream(store, session)
-    retraction, event = editing.plan_redo(stream, session, _adapter(stream))
-    stored = _append(store, session, stream, [event], append)
-    return Edit(session, "redo", stored, {"act": retraction.reason.removeprefix("undo "),
+    retraction, event = editing.plan_redo(stream, session)
+    act = retraction.reason.removeprefix("undo ")
+    stored = _append(store, session, stream, [event], append, f"redoing {act}")
+    return Edit(session, "redo", stored, {"act": act,
                                           "retraction_position": retraction.position})
 
 
-def _adapter(stream: list[StoredEvent]) -> FoldAdapter | None:
-    """The memory fold an edit's result must pass (see ``core.editing.check_folds``)."""
-    started = stream[0].event
-    return adapter_for(started.robot) if isinstance(started, SessionStarted) else None
-
-
 def _append(store: EventStore, session: str, stream: list[StoredEvent],
-            events: Sequence[DomainEvent], append: Append | None) -> list[StoredEvent]:
+            events: Sequence[DomainEvent], append: Append | None, doing: str
+            ) -> list[StoredEvent]:
+    """Append the edit's events in one batch, refused whole when its result does not fold.
+
+    The memory projection folds the edit inside the append's transaction, before anything
+    commits (from the latest checkpoint the edit leaves as it was, so undoing the last act of a
+    long session stays cheap): an edit whose result is no valid session is rolled back there.
+    Only then is the whole session folded again, to name the act that fails and why.
+    """
+    projections_of(store)  # attached, so the append folds the edit before it commits
+    try:
+        return _store(store, session, stream, events, append)
+    except (RobotaTeachError, ValueError):
+        started = stream[0].event
+        assert isinstance(started, SessionStarted)
+        editing.check_folds(stream, events, adapter_for(started.robot), doing)
+        raise
+
+
+def _store(store: EventStore, session: str, stream: list[StoredEvent],
+           events: Sequence[DomainEvent], append: Append | None) -> list[StoredEvent]:
     if append is not None:
         return append(events)
     tick = stream[-1].tick

@@ -13,8 +13,11 @@ live teaching session's own append).
 - A redo restores the latest undo still in force, as long as no act was taught after it
   (teaching on after an undo forgets what could be redone, as in any editor).
 
-Given the robot's memory fold (``adapter``), each plan also folds the session as it would be
-after the edit and refuses an edit that leaves no valid session: an episode restored while
+Every edit must leave a valid session. Given the robot's memory fold (``adapter``), each plan
+folds the session as it would be after the edit, from its start, and refuses an edit that
+leaves none (``app.episodes`` lets the memory projection fold it inside the append's
+transaction instead, from a checkpoint, and asks :func:`check_folds` for the message only
+when that fails): an episode restored while
 an earlier one is open again because its learn stop was undone, a competence dropped while a
 later one moulds it as an action (or restored without it). The message names the first event
 that would no longer fold, and why.
@@ -75,7 +78,7 @@ def plan_drop(events: Sequence[StoredEvent], numbers: Iterable[int], session: st
     planned = [retraction_for(run, reason or f"episode {episode.number} dropped")
                for episode in chosen
                for run in ranges(events, episode.members, skip=retractions.covers)]
-    check_folds(events, planned, adapter, f"dropping {_episodes(chosen)}")
+    check_folds(events, planned, adapter, f"dropping {episodes_named(chosen)}")
     return chosen, planned
 
 
@@ -105,7 +108,7 @@ def plan_restore(events: Sequence[StoredEvent], numbers: Iterable[int], session:
                 f"the retraction at position {retraction.position} also leaves out episode "
                 f"{others[0]}; restore both together, or use `restore`")
     planned = [RetractionRestored(r.version) for r in targets]
-    check_folds(events, planned, adapter, f"restoring {_episodes(chosen)}")
+    check_folds(events, planned, adapter, f"restoring {episodes_named(chosen)}")
     return chosen, planned
 
 
@@ -189,7 +192,7 @@ def check_folds(events: Sequence[StoredEvent], planned: Sequence[DomainEvent],
 
 
 def _as_stored(last: StoredEvent, planned: Sequence[DomainEvent]) -> list[StoredEvent]:
-    """``planned`` as the store would number them after ``last``."""
+    """``planned`` numbered after ``last``, the stream's last event."""
     return [StoredEvent(last.position + n, last.stream, last.version + n, e.event_type,
                         e.schema_version, last.tick, last.recorded_at, e)
             for n, e in enumerate(planned, start=1)]
@@ -201,7 +204,7 @@ def _hint(planned: Sequence[DomainEvent]) -> str:
     return "; drop or undo what depends on it first"
 
 
-def _episodes(chosen: Sequence[Episode]) -> str:
+def episodes_named(chosen: Sequence[Episode]) -> str:
     numbers = [str(e.number) for e in chosen]
     if len(numbers) == 1:
         return f"episode {numbers[0]}"
