@@ -94,7 +94,7 @@ def test_a_competence_a_later_one_uses_cannot_be_dropped_before_it(live_store,
     khepera.learn_stop(live_store, "k")
     assert refused(db_path, "episodes", "drop", "k", "1") == (
         "Error: dropping episode 1 would leave no valid session: its mould Find at position 7 "
-        f"would fail (unknown action 'Find'; valid actions: {VALID_ACTIONS}); drop or undo "
+        f"would fail (unknown action 'Find': valid actions are {VALID_ACTIONS}); drop or undo "
         "what depends on it first\n")
     assert cli(db_path, "episodes", "drop", "k", "1", "2").exit_code == 0, "both together"
     assert refused(db_path, "episodes", "restore", "k", "2").startswith(
