@@ -16,16 +16,19 @@ markdown table (the one in docs/drama.md).
   with at most 10 trials per item, seeds 0..SEEDS-1; success = items right over items taught.
 
 Sessions are built as ``session new --drama PRESET`` builds them (motors as network inputs).
-Run: ``python3 benchmarks/drama_ablation.py [SEEDS] [BLOCK...]`` (default 3 seeds, every block).
-The printed network keeps every unit firing on every tick, so each row of the ``alone`` block
-takes minutes (about 40 minutes in all on a quiet 2-core machine); the rest takes a minute.
+Run: ``python3 benchmarks/drama_ablation.py [SEEDS] [BLOCK...] [--jobs N]`` (default 3 seeds,
+every block, one process). The printed network keeps every unit firing on every tick, so each
+row of the ``alone`` block takes minutes (about 40 minutes in all on a quiet 2-core machine);
+the rest takes a minute. ``--jobs N`` computes N rows at once in worker processes; every row is
+deterministic, so the table is the same.
 """
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
-import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -109,21 +112,37 @@ def cell(result: tuple[int, ...]) -> str:
     return f"{result[0]}/{result[1]}"
 
 
+def table_row(config: tuple[str, str, dict[str, Any]], seeds: int) -> str:
+    label, preset, extra = config
+    result = row(preset, extra, seeds)
+    right, total = result["noise"]
+    return (f"| {label} | {cell(result['exp1'])} | {cell(result['exp2'])} | {right}/{total} | "
+            f"{right / total:.2f} |")
+
+
 def main() -> None:
-    seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    blocks = tuple(sys.argv[2:]) or BLOCKS
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("seeds", nargs="?", type=int, default=3, help="noise seeds (default 3)")
+    parser.add_argument("blocks", nargs="*", metavar="BLOCK",
+                        help=f"which blocks: {', '.join(BLOCKS)} (default all)")
+    parser.add_argument("--jobs", type=int, default=1, help="rows computed at once (default 1)")
+    args = parser.parse_args()
+    seeds, blocks = args.seeds, tuple(args.blocks) or BLOCKS
     unknown = set(blocks) - set(BLOCKS)
     if unknown:
-        raise SystemExit(f"unknown block(s) {', '.join(sorted(unknown))}: use {', '.join(BLOCKS)}")
+        parser.error(f"unknown block(s) {', '.join(sorted(unknown))}: use {', '.join(BLOCKS)}")
     print(f"noise: {NOISE:.0%}, seeds 0..{seeds - 1}, both lessons, <= 10 trials per item\n")
     print("| configuration | exp 1 (8 sequences) | exp 2 (10 sentences) | 30% noise | noise rate |")
     print("|---|---|---|---|---|")
     started = time.perf_counter()
-    for label, preset, extra in configurations(blocks):
-        result = row(preset, extra, seeds)
-        right, total = result["noise"]
-        print(f"| {label} | {cell(result['exp1'])} | {cell(result['exp2'])} | "
-              f"{right}/{total} | {right / total:.2f} |", flush=True)
+    configs = configurations(blocks)
+    if args.jobs > 1:
+        with ProcessPoolExecutor(args.jobs) as pool:
+            for line in pool.map(table_row, configs, [seeds] * len(configs)):
+                print(line, flush=True)
+    else:
+        for config in configs:
+            print(table_row(config, seeds), flush=True)
     print(f"\n({time.perf_counter() - started:.0f} s)")
 
 
