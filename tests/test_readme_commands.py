@@ -4,10 +4,12 @@ short: what the tool is, then the two set-up commands (the demo, and the whole t
 from __future__ import annotations
 
 import re
+import shlex
 from pathlib import Path
 
 from robota_teach.cli.main import app
 from tests.cli_helpers import runner
+from tests.test_cli_help import parse
 
 README = Path(__file__).resolve().parent.parent / "README.md"
 TABLE_HEAD = "| command | what it does |\n|---|---|\n"
@@ -79,3 +81,24 @@ def test_the_first_screen_is_what_the_tool_is_then_two_set_up_commands() -> None
         ("sh", "python3 -m venv .venv && .venv/bin/pip install -q -e '.[test]' && "
                ".venv/bin/python -m pytest\n"),
     ]
+
+
+def readme_invocations() -> list[list[str]]:
+    """Every ``robota-teach ...`` command in the README's ``sh`` blocks, as arguments."""
+    found = []
+    for block in re.findall(r"```sh\n(.*?)```", README.read_text(encoding="utf-8"), re.S):
+        for line in block.splitlines():
+            for part in line.split("  #")[0].split("&&"):
+                words = shlex.split(part)
+                if words and words[0].endswith("robota-teach"):
+                    found.append(words[1:])
+    return found
+
+
+def test_every_command_the_readme_shows_parses() -> None:
+    shown = readme_invocations()
+    assert len(shown) >= 30 and ["demo"] in shown
+    eager = {"--install-completion", "--show-completion", "--help", "-h", "--version"}
+    for args in shown:  # eager options act while parsing (one would install completion)
+        if not eager & set(args):
+            assert parse(args), args
