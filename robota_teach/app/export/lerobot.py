@@ -20,7 +20,7 @@ from __future__ import annotations
 import json
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
@@ -132,8 +132,8 @@ def features(actions: list[str]) -> dict[str, Any]:
 class _Writer:
     """Pass two: each episode's frames into its own Parquet file, with its statistics."""
 
-    def __init__(self, root: Path, episodes: dict[int, tuple[str, int]], actions: list[str]
-                 ) -> None:
+    def __init__(self, root: Path, episodes: dict[int, tuple[str, int]], actions: list[str],
+                 stats_file: IO[str]) -> None:
         self.pa = require_pyarrow()
         self.root = root
         self.index_of = {ep: n for n, ep in enumerate(sorted(episodes))}
@@ -151,7 +151,7 @@ class _Writer:
         self.episode: int | None = None
         self.frame = self.index = 0
         self.stats: dict[str, _Stats] = {}
-        self.stats_lines: list[str] = []
+        self.stats_file = stats_file  # a line as each episode closes (too many to hold)
 
     def write(self, frames: _Frames) -> None:
         start = 0
@@ -205,8 +205,8 @@ class _Writer:
         self.writer.close()
         self.sink.close()
         stats = {name: s.to_dict() for name, s in self.stats.items()}
-        self.stats_lines.append(json.dumps({"episode_index": self.index_of[self.episode],
-                                            "stats": stats}, sort_keys=True))
+        self.stats_file.write(json.dumps({"episode_index": self.index_of[self.episode],
+                                          "stats": stats}, sort_keys=True) + "\n")
         self.writer = None
 
     def finish(self) -> None:
@@ -231,10 +231,11 @@ def write_lerobot(store: EventStore, session: str, out: Path, include_retracted:
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise ValidationError(f"{out} exists and is not an empty directory")
     (out / "meta").mkdir(parents=True, exist_ok=True)
-    writer = _Writer(out, episodes, actions)
-    for frames in _frames(store, info, include_retracted, retractions):
-        writer.write(frames)
-    writer.finish()
+    with open(out / "meta" / "episodes_stats.jsonl", "w", encoding="utf-8") as stats:
+        writer = _Writer(out, episodes, actions, stats)
+        for frames in _frames(store, info, include_retracted, retractions):
+            writer.write(frames)
+        writer.finish()
     _write_meta(out, info, episodes, actions, writer)
     return {"episodes": len(episodes), "frames": writer.index, "tasks": len(writer.tasks)}
 
@@ -257,7 +258,6 @@ def _write_meta(out: Path, info: SessionInfo, episodes: dict[int, tuple[str, int
     _lines(out / "meta" / "episodes.jsonl", lines)
     _lines(out / "meta" / "tasks.jsonl",
            [json.dumps({"task_index": n, "task": t}) for n, t in enumerate(writer.tasks)])
-    _lines(out / "meta" / "episodes_stats.jsonl", writer.stats_lines)
 
 
 def _lines(path: Path, lines: list[str]) -> None:
