@@ -57,4 +57,4 @@ def _import_rows(state: KheperaMemory, event: MemoryTableImported) -> None:
         table = state.imported[event.competence] = MemoryTable(event.feature_names)
     elif table.feature_names != tuple(event.feature_names):
         raise ValidationError(f"table {event.competence!r} has other features")
-    table.add_many(event.rows, event.labels)
+    table.add_many(event.matrix(), event.labels)

@@ -202,8 +202,7 @@ def import_c45(store: EventStore, path: Path, session: str, competence: str) -> 
     """Append a C4.5 table to ``competence`` in ``session`` (created if missing) as one event."""
     check_label(competence)
     names, X, labels = read_c45(path)
-    event = MemoryTableImported(competence, tuple(names), tuple(map(tuple, X.tolist())),
-                                tuple(labels), path.name)
+    event = MemoryTableImported.of(competence, names, X, labels, path.name)
     try:
         info = store.get_session(session)
     except NotFoundError:
