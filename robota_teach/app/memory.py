@@ -3,22 +3,25 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from robota_teach.app.database import projections_of
+from robota_teach.app.database import memory_reader
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.core.khepera.competences import check_label
 from robota_teach.core.knn import MemoryTable, c45
 from robota_teach.core.knn.events import MemoryTableImported
 from robota_teach.core.wording import unknown
-from robota_teach.storage.store import EventStore
+from robota_teach.storage.reading import EventReader
+
+if TYPE_CHECKING:
+    from robota_teach.storage.store import EventStore
 
 WEIGHT_TOLERANCE = 1e-12
 
 
-def tables_at(store: EventStore, session: str, at: int | None = None,
+def tables_at(store: EventReader, session: str, at: int | None = None,
               include_retracted: bool = False) -> tuple[dict[str, MemoryTable], int]:
     """Every memory table of a Khepera session at a position (default: now); retracted
     events are left out unless ``include_retracted``."""
@@ -28,11 +31,11 @@ def tables_at(store: EventStore, session: str, at: int | None = None,
             f"session {session!r} is a {info.robot} session; memory tables are Khepera's "
             "(use `drama show` for a Robota)"
         )
-    state, position = projections_of(store).state_at(session, at, include_retracted)
+    state, position = memory_reader(store).state_at(session, at, include_retracted)
     return state.tables(), position
 
 
-def table_of(store: EventStore, session: str, competence: str, at: int | None = None,
+def table_of(store: EventReader, session: str, competence: str, at: int | None = None,
              include_retracted: bool = False) -> tuple[MemoryTable, int]:
     tables, position = tables_at(store, session, at, include_retracted)
     if competence not in tables:
@@ -44,7 +47,7 @@ def table_of(store: EventStore, session: str, competence: str, at: int | None = 
     return tables[competence], position
 
 
-def show(store: EventStore, session: str, competence: str, at: int | None = None,
+def show(store: EventReader, session: str, competence: str, at: int | None = None,
          include_retracted: bool = False) -> dict[str, Any]:
     table, position = table_of(store, session, competence, at, include_retracted)
     return {"session": session, "competence": competence, "at": position,
@@ -85,7 +88,7 @@ def parse_state(text: str, feature_names: tuple[str, ...]) -> tuple[dict[str, fl
     return values, missing
 
 
-def query(store: EventStore, session: str, competence: str, state: str,
+def query(store: EventReader, session: str, competence: str, state: str,
           k: int | None = None, at: int | None = None, fill: str | None = None
           ) -> dict[str, Any]:
     """The choice of ``competence`` in ``state``; features left out are an error unless
@@ -146,7 +149,7 @@ def is_empty_diff(diff: dict[str, Any]) -> bool:
                 or diff["k_changed"] or diff["predictions_flipped"])
 
 
-def diff_positions(store: EventStore, session: str, competence: str, from_position: int,
+def diff_positions(store: EventReader, session: str, competence: str, from_position: int,
                    to_position: int) -> dict[str, Any]:
     a = _table_or_empty(store, session, competence, from_position)
     b = _table_or_empty(store, session, competence, to_position)
@@ -154,7 +157,7 @@ def diff_positions(store: EventStore, session: str, competence: str, from_positi
             "to": to_position, **diff_tables(a, b)}
 
 
-def diff_sessions(store: EventStore, session_a: str, session_b: str,
+def diff_sessions(store: EventReader, session_a: str, session_b: str,
                   competence: str | None) -> dict[str, Any]:
     tables_a, _ = tables_at(store, session_a)
     tables_b, _ = tables_at(store, session_b)
@@ -171,7 +174,7 @@ def diff_sessions(store: EventStore, session_a: str, session_b: str,
 
 # ---- C4.5 interop ------------------------------------------------------------------------
 
-def export_c45(store: EventStore, session: str, competence: str, output: Path) -> dict[str, Any]:
+def export_c45(store: EventReader, session: str, competence: str, output: Path) -> dict[str, Any]:
     if output.suffix == ".names":
         raise ValidationError(f"{output}: the feature names go to a .names file beside the data, "
                               "which would overwrite it; name the data file e.g. "
@@ -222,7 +225,7 @@ def import_c45(store: EventStore, path: Path, session: str, competence: str) -> 
             "features": names}
 
 
-def classify(store: EventStore, session: str, competence: str, input_file: Path,
+def classify(store: EventReader, session: str, competence: str, input_file: Path,
              k: int | None = None) -> list[str]:
     table, _ = table_of(store, session, competence)
     names, X, _labels = read_c45(input_file, allow_unknown_class=True)
@@ -243,7 +246,7 @@ def _read_text(path: Path) -> str:
         raise ValidationError(f"{path} is not a text file") from None
 
 
-def _table_or_empty(store: EventStore, session: str, competence: str, at: int) -> MemoryTable:
+def _table_or_empty(store: EventReader, session: str, competence: str, at: int) -> MemoryTable:
     tables, _ = tables_at(store, session, at)
     if competence in tables:
         return tables[competence]

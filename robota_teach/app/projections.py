@@ -16,9 +16,7 @@ import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any
-
-from sqlalchemy import Connection
+from typing import TYPE_CHECKING, Any
 
 from robota_teach.core.errors import DATA_ERRORS, NotFoundError, ValidationError
 from robota_teach.core.events import StoredEvent, canonical_json
@@ -31,7 +29,12 @@ from robota_teach.core.retraction import (
     changed_ranges,
 )
 from robota_teach.core.session import SessionStarted
-from robota_teach.storage.store import EventStore
+from robota_teach.storage.reading import EventReader
+
+if TYPE_CHECKING:
+    from sqlalchemy import Connection
+
+    from robota_teach.storage.store import EventStore
 
 CHECKPOINT_MIN = 256
 MARKS = BOOKKEEPING_TYPES
@@ -58,23 +61,108 @@ class LiveMemory:
     since_checkpoint: int
 
 
-class MemoryProjections:
-    """Keeps every teaching session's memory up to date as events are appended."""
+class MemoryReader:
+    """Each teaching session's memory at any position, read from checkpoints and events."""
 
     def __init__(
-        self, store: EventStore, adapters: dict[str, FoldAdapter] | None = None
+        self, store: EventReader, adapters: dict[str, FoldAdapter] | None = None
     ) -> None:
         self.store = store
         self._adapters = adapters
-        self._live: dict[str, LiveMemory] = {}
-        self._seen_checkpoints: set[tuple[str, int]] = set()
         self._robots: dict[str, tuple[str, str]] = {}
-        self._prefolded: dict[str, Any] = {}
 
     def adapter(self, robot: str) -> FoldAdapter | None:
         if self._adapters is not None:
             return self._adapters.get(robot)
         return adapter_for(robot)
+
+    def _load(self, adapter: FoldAdapter, stream: str, upto: int,
+              new: Sequence[StoredEvent] = ()) -> LiveMemory:
+        """The memory after every event of ``stream`` up to position ``upto``, then ``new``
+        (events being appended, not committed yet), with every retraction among them in force.
+
+        Folded from the latest checkpoint that the retractions and restores after it leave as
+        it was: each changes which events count from the first one it reaches on, so undoing
+        the last act refolds from the checkpoint before that act, not the whole session. From
+        scratch when there is no such checkpoint (or it is damaged: ``check`` says so).
+        """
+        name = projection_name(stream)
+        marks = sorted([*self._marks(stream, upto), *(e for e in new if e.event_type in MARKS)],
+                       key=lambda e: e.position)
+        checkpoint = self.store.nearest_checkpoint(name, at=upto)
+        while checkpoint is not None:
+            reach = self._reach(stream, changed_ranges(marks, after=checkpoint[0]))
+            if reach > checkpoint[0]:
+                break
+            checkpoint = self.store.nearest_checkpoint(name, at=reach - 1)
+        loaded = None if checkpoint is None else _read_checkpoint(adapter, checkpoint[1])
+        state, count, after = adapter.start(), 0, 0
+        if loaded is not None and checkpoint is not None:
+            (state, count), after = loaded, checkpoint[0]
+        tail = [*self.store.read_all(stream=stream, after=after, until=upto), *new]
+        retractions = Retractions.of(marks)
+        for event in tail:
+            if retractions.kept(event):
+                state = adapter.apply(state, event)
+        return LiveMemory(state, max(after, _last(tail)), count + len(tail), len(tail))
+
+    def _marks(self, stream: str, upto: int) -> list[StoredEvent]:
+        """The stream's retractions and restores up to position ``upto``."""
+        return [e for name in sorted(MARKS)
+                for e in self.store.read_all(stream=stream, event_type=name, until=upto)]
+
+    def _reach(self, stream: str, ranges: list[Retraction]) -> int:
+        """The position of the first event any of ``ranges`` reaches (a huge number for
+        none)."""
+        reach = sys.maxsize
+        for r in ranges:
+            if r.by_position:
+                reach = min(reach, r.first)
+                continue
+            first = self.store.read_all(stream=stream, after_version=r.first - 1,
+                                        until_version=r.first, limit=1)
+            reach = min(reach, next((e.position for e in first), reach))
+        return reach
+
+    def state_at(self, session: str, position: int | None = None,
+                 include_retracted: bool = False) -> tuple[Any, int]:
+        """The session's memory at a global position (default: now), and that position.
+
+        ``include_retracted``: as if no retraction had been made (a full fold, no checkpoint).
+        """
+        adapter = self._teaching_adapter(session)
+        upto = self.store.head_position() if position is None else position
+        if upto < 0:
+            raise ValidationError(f"--at must be a position (>= 0), not {upto}")
+        if include_retracted:
+            events = list(self.store.read_all(stream=session, until=upto))
+            return fold(adapter, events, include_retracted=True), upto
+        live = self._load(adapter, session, upto)
+        return live.state, upto
+
+    def _teaching_adapter(self, session: str) -> FoldAdapter:
+        if session not in self._robots:
+            info = self.store.get_session(session)
+            self._robots[session] = (info.robot, info.kind)
+        robot, kind = self._robots[session]
+        adapter = self.adapter(robot)
+        if kind != "teaching" or adapter is None:
+            raise NotFoundError(f"session {session!r} is a {kind} and has no memory")
+        return adapter
+
+
+class MemoryProjections(MemoryReader):
+    """Keeps every teaching session's memory up to date as events are appended."""
+
+    store: EventStore
+
+    def __init__(
+        self, store: EventStore, adapters: dict[str, FoldAdapter] | None = None
+    ) -> None:
+        super().__init__(store, adapters)
+        self._live: dict[str, LiveMemory] = {}
+        self._seen_checkpoints: set[tuple[str, int]] = set()
+        self._prefolded: dict[str, Any] = {}
 
     def attach(self) -> MemoryProjections:
         self.store.listeners.append(self.on_append)
@@ -177,72 +265,6 @@ class MemoryProjections:
         """Drop the in-memory state of ``session``; the next use reloads it from the store."""
         self._live.pop(session, None)
 
-    # ---- the read path -------------------------------------------------------------------
-
-    def _load(self, adapter: FoldAdapter, stream: str, upto: int,
-              new: Sequence[StoredEvent] = ()) -> LiveMemory:
-        """The memory after every event of ``stream`` up to position ``upto``, then ``new``
-        (events being appended, not committed yet), with every retraction among them in force.
-
-        Folded from the latest checkpoint that the retractions and restores after it leave as
-        it was: each changes which events count from the first one it reaches on, so undoing
-        the last act refolds from the checkpoint before that act, not the whole session. From
-        scratch when there is no such checkpoint (or it is damaged: ``check`` says so).
-        """
-        name = projection_name(stream)
-        marks = sorted([*self._marks(stream, upto), *(e for e in new if e.event_type in MARKS)],
-                       key=lambda e: e.position)
-        checkpoint = self.store.nearest_checkpoint(name, at=upto)
-        while checkpoint is not None:
-            reach = self._reach(stream, changed_ranges(marks, after=checkpoint[0]))
-            if reach > checkpoint[0]:
-                break
-            checkpoint = self.store.nearest_checkpoint(name, at=reach - 1)
-        loaded = None if checkpoint is None else _read_checkpoint(adapter, checkpoint[1])
-        state, count, after = adapter.start(), 0, 0
-        if loaded is not None and checkpoint is not None:
-            (state, count), after = loaded, checkpoint[0]
-        tail = [*self.store.read_all(stream=stream, after=after, until=upto), *new]
-        retractions = Retractions.of(marks)
-        for event in tail:
-            if retractions.kept(event):
-                state = adapter.apply(state, event)
-        return LiveMemory(state, max(after, _last(tail)), count + len(tail), len(tail))
-
-    def _marks(self, stream: str, upto: int) -> list[StoredEvent]:
-        """The stream's retractions and restores up to position ``upto``."""
-        return [e for name in sorted(MARKS)
-                for e in self.store.read_all(stream=stream, event_type=name, until=upto)]
-
-    def _reach(self, stream: str, ranges: list[Retraction]) -> int:
-        """The position of the first event any of ``ranges`` reaches (a huge number for
-        none)."""
-        reach = sys.maxsize
-        for r in ranges:
-            if r.by_position:
-                reach = min(reach, r.first)
-                continue
-            first = self.store.read_all(stream=stream, after_version=r.first - 1,
-                                        until_version=r.first, limit=1)
-            reach = min(reach, next((e.position for e in first), reach))
-        return reach
-
-    def state_at(self, session: str, position: int | None = None,
-                 include_retracted: bool = False) -> tuple[Any, int]:
-        """The session's memory at a global position (default: now), and that position.
-
-        ``include_retracted``: as if no retraction had been made (a full fold, no checkpoint).
-        """
-        adapter = self._teaching_adapter(session)
-        upto = self.store.head_position() if position is None else position
-        if upto < 0:
-            raise ValidationError(f"--at must be a position (>= 0), not {upto}")
-        if include_retracted:
-            events = list(self.store.read_all(stream=session, until=upto))
-            return fold(adapter, events, include_retracted=True), upto
-        live = self._load(adapter, session, upto)
-        return live.state, upto
-
     def rebuild(self, session: str, progress: Progress | None = None) -> Any:
         """Fold the session from scratch and store the result as its projection."""
         adapter = self._teaching_adapter(session)
@@ -272,16 +294,6 @@ class MemoryProjections:
         fresh = adapter.dump(fold(adapter, events))
         where = first_difference(stored, fresh)
         return None if where is None else f"state differs from a rebuild at {where}"
-
-    def _teaching_adapter(self, session: str) -> FoldAdapter:
-        if session not in self._robots:
-            info = self.store.get_session(session)
-            self._robots[session] = (info.robot, info.kind)
-        robot, kind = self._robots[session]
-        adapter = self.adapter(robot)
-        if kind != "teaching" or adapter is None:
-            raise NotFoundError(f"session {session!r} is a {kind} and has no memory")
-        return adapter
 
 
 def _tracking(saved: tuple[int, str] | None) -> tuple[int | None, int | None]:

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 import typer
 
 if TYPE_CHECKING:
+    from robota_teach.storage.reading import EventReader
     from robota_teach.storage.store import EventStore
 
 DEFAULT_DB = "robota-teach.db"
@@ -42,3 +43,19 @@ def get_store(ctx: typer.Context, create: bool = False) -> EventStore:
         root.obj["store"] = store
         root.call_on_close(store.close)
     return store
+
+
+def get_reader(ctx: typer.Context) -> EventReader:
+    """The database named by ``--db`` for a command that only reads it: the command's store if
+    one is open, else a reader that never creates or writes (on SQLite, without SQLAlchemy)."""
+    root = ctx.find_root()
+    if not isinstance(root.obj, dict):
+        root.obj = {}
+    reader = root.obj.get("store") or root.obj.get("reader")
+    if reader is None:
+        from robota_teach.app.database import open_reader
+
+        reader = open_reader(db_target(ctx))
+        root.obj["reader"] = reader
+        root.call_on_close(reader.close)
+    return reader

@@ -3,23 +3,20 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
-from rich.table import Table
 
 from robota_teach.app import memory as memory_service
-from robota_teach.cli.context import get_store
-from robota_teach.cli.framework import (
-    IncludeRetractedFlag,
-    JsonFlag,
-    console,
-    new_typer,
-    print_json,
-)
+from robota_teach.cli import framework
+from robota_teach.cli.context import get_reader, get_store
+from robota_teach.cli.framework import IncludeRetractedFlag, JsonFlag, new_typer, print_json
 from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.wording import count, one_of, unknown
+
+if TYPE_CHECKING:
+    from rich.table import Table
 
 memory_app = new_typer("Show, query, diff, export, import and classify kNN memory tables.\n\n"
                         "Example: robota-teach memory show k1 Avoid (or: robota-teach memory "
@@ -46,6 +43,11 @@ def fills_text() -> str:
     return one_of(memory_service.FILLS)
 
 
+
+def _print(*objects: Any) -> None:
+    """Print with the CLI's console (rich is loaded only when a command prints with it)."""
+    framework.console.print(*objects)
+
 def register(app: typer.Typer) -> None:
     app.add_typer(memory_app, name="memory")
 
@@ -65,23 +67,25 @@ def show(
 
     Example: robota-teach memory show k1 Avoid --at 12 --include-retracted
     """
-    data = memory_service.show(get_store(ctx, create=False), session, competence, at,
+    data = memory_service.show(get_reader(ctx), session, competence, at,
                                include_retracted)
     if as_json:
         print_json(data)
         return
-    console.print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
-                  f"{count(data['size'], 'row')}, k = {data['k']}"
-                  + (" (k rule)" if data["k_rule"] else "")
-                  + (", retracted events included" if include_retracted else ""))
-    console.print(weights_table(data["weights"]))
+    _print(f"[bold]{competence}[/bold] in {session} at position {data['at']}: "
+           f"{count(data['size'], 'row')}, k = {data['k']}"
+           + (" (k rule)" if data["k_rule"] else "")
+           + (", retracted events included" if include_retracted else ""))
+    _print(weights_table(data["weights"]))
     shown = data["rows"][:SHOW_ROWS]
+    from rich.table import Table
+
     rows = Table("#", "label", *data["weights"], title="rows"
                  + (f" (first {SHOW_ROWS} of {data['size']}; --json for all)"
                     if data["size"] > SHOW_ROWS else ""))
     for n, row in enumerate(shown):
         rows.add_row(str(n), row["label"], *(_num(v) for v in row["features"].values()))
-    console.print(rows)
+    _print(rows)
 
 
 @memory_app.command("query")
@@ -105,26 +109,28 @@ def query(
     Example: robota-teach memory query k1 Avoid --state repulsive_force=800,repulsive_angle=0
     --fill typical
     """
-    data = memory_service.query(get_store(ctx, create=False), session, competence, state, k, at,
+    data = memory_service.query(get_reader(ctx), session, competence, state, k, at,
                                 fill)
     if as_json:
         print_json(data)
         return
     votes = ", ".join(f"{label} {n}" for label, n in data["votes"].items())
-    console.print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes: {votes}"
-                  + (f"; tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
+    _print(f"chosen: [bold]{data['label']}[/bold] (k = {data['k']}, votes: {votes}"
+           + (f"; tie broken by {data['tie_break']}" if data["tie_break"] else "") + ")")
     if data["filled"]:
-        console.print("features left out, taken as the table's median: " + ", ".join(
+        _print("features left out, taken as the table's median: " + ", ".join(
             f"{name}={_num(value)}" for name, value in data["filled"].items()))
     for level in data["levels"]:
-        console.print(level_table(level, data["state"], data["weights"]))
-    console.print(weights_table(data["weights"]))
+        _print(level_table(level, data["state"], data["weights"]))
+    _print(weights_table(data["weights"]))
 
 
 def level_table(level: dict[str, Any], state: dict[str, float],
                 weights: dict[str, float]) -> Table:
     """One distance level: per feature, the query value and each row's value (contribution)."""
     rows = level["rows"][:4]
+    from rich.table import Table
+
     table = Table("feature", "weight", "query",
                   *(f"row {r['index']}: {r['label']}" for r in rows),
                   title=f"level {level['level']}: distance {level['distance']:.6g}"
@@ -157,7 +163,7 @@ def diff(
     Example: robota-teach memory diff k1 Avoid --from 3 --to 7 (or: robota-teach memory diff
     demo-tidy-up demo-tidy-up-copper TidyUp)
     """
-    store = get_store(ctx, create=False)
+    store = get_reader(ctx)
     if from_position is not None or to_position is not None:
         if other is None or competence is not None or None in (from_position, to_position):
             raise ValidationError("use: memory diff SESSION COMPETENCE --from POS --to POS")
@@ -190,7 +196,7 @@ def export(
     Example: robota-teach memory export k1 Avoid -o avoid.data (writes avoid.names too)
     """
     _c45_only(fmt)
-    data = memory_service.export_c45(get_store(ctx, create=False), session, competence, output)
+    data = memory_service.export_c45(get_reader(ctx), session, competence, output)
     if as_json:
         print_json(data)
         return
@@ -233,7 +239,7 @@ def classify(
 
     Example: robota-teach memory classify lab Avoid --input probes.data
     """
-    labels = memory_service.classify(get_store(ctx, create=False), session, competence,
+    labels = memory_service.classify(get_reader(ctx), session, competence,
                                      input_file, k)
     if as_json:
         print_json(labels)
@@ -242,6 +248,8 @@ def classify(
 
 
 def weights_table(weights: dict[str, float]) -> Table:
+    from rich.table import Table
+
     table = Table("feature", "information gain", title="weights")
     for name, w in weights.items():
         table.add_row(name, f"{w:.6f}")
@@ -250,21 +258,21 @@ def weights_table(weights: dict[str, float]) -> Table:
 
 def render_diff(name: str, d: dict[str, Any]) -> None:
     if memory_service.is_empty_diff(d):
-        console.print(f"[bold]{name}[/bold]: no difference ({count(d['size']['from'], 'row')})")
+        _print(f"[bold]{name}[/bold]: no difference ({count(d['size']['from'], 'row')})")
         return
-    console.print(f"[bold]{name}[/bold]: {d['size']['from']} -> "
-                  f"{count(d['size']['to'], 'row')}, {len(d['rows_added'])} added, "
-                  f"{len(d['rows_removed'])} removed")
+    _print(f"[bold]{name}[/bold]: {d['size']['from']} -> "
+           f"{count(d['size']['to'], 'row')}, {len(d['rows_added'])} added, "
+           f"{len(d['rows_removed'])} removed")
     for key, sign in (("rows_added", "+"), ("rows_removed", "-")):
         for row in d[key]:
-            console.print(f"  {sign} {row['label']}: " + ", ".join(
+            _print(f"  {sign} {row['label']}: " + ", ".join(
                 f"{k}={_num(v)}" for k, v in row["features"].items()))
     for feature, change in d["weights_changed"].items():
-        console.print(f"  weight {feature}: {change['from']:.6f} -> {change['to']:.6f}")
+        _print(f"  weight {feature}: {change['from']:.6f} -> {change['to']:.6f}")
     if d["k_changed"]:
-        console.print(f"  k: {d['k_changed']['from']} -> {d['k_changed']['to']}")
+        _print(f"  k: {d['k_changed']['from']} -> {d['k_changed']['to']}")
     for flip in d["predictions_flipped"]:
-        console.print(f"  prediction {flip['from']} -> {flip['to']} at " + ", ".join(
+        _print(f"  prediction {flip['from']} -> {flip['to']} at " + ", ".join(
             f"{k}={_num(v)}" for k, v in flip["state"].items()))
 
 

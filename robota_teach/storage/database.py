@@ -17,36 +17,24 @@ from sqlalchemy import Connection, Engine, create_engine, event, text
 from sqlalchemy.engine import make_url
 from sqlalchemy.exc import ArgumentError, DBAPIError, NoSuchModuleError
 
-from robota_teach.core.errors import NotFoundError, RobotaTeachError
+from robota_teach.core.errors import RobotaTeachError
 from robota_teach.storage import migrations
+from robota_teach.storage.layout import (
+    BUSY_TIMEOUT_MS,
+    SQLITE_MAGIC,
+    DatabaseError,
+    describe,
+    inspect_sqlite_file,
+    to_url,
+)
 from robota_teach.storage.messages import damaged_message, first_line, mask_credentials
 
-__all__ = ["DatabaseError", "damaged_message", "describe", "first_line", "mask_credentials",
-           "open_engine", "to_url", "write_transaction"]
+__all__ = ["BUSY_TIMEOUT_MS", "SQLITE_MAGIC", "DatabaseError", "damaged_message", "describe",
+           "first_line", "mask_credentials", "open_engine", "to_url", "write_transaction"]
 
-SQLITE_MAGIC = b"SQLite format 3\x00"
-BUSY_TIMEOUT_MS = 30_000
 PG_APPEND_LOCK_KEY = 0x726F626F  # any fixed 64-bit key, shared by every writer of the database
 SYNC_SETTING = "ROBOTA_TEACH_SQLITE_SYNC"
 SYNC_MODES = ("full", "normal")
-
-
-class DatabaseError(RobotaTeachError):
-    """The database could not be opened or used."""
-
-
-def to_url(target: str) -> str:
-    """A plain path means a SQLite file; anything with ``://`` is an SQLAlchemy URL."""
-    if not target.strip():
-        raise DatabaseError("the database is an empty name: give --db a file path or a URL")
-    if "://" in target:
-        return target
-    return "sqlite:///" + str(Path(target).expanduser())
-
-
-def describe(target: str) -> str:
-    """A printable name for the database that never shows a password."""
-    return mask_credentials(target, target)
 
 
 def sqlite_path(url: str) -> Path | None:
@@ -68,7 +56,7 @@ def open_engine(target: str, create: bool = True) -> Engine:
     except (ArgumentError, ValueError) as exc:
         raise DatabaseError(f"cannot use database URL {where}: {_reason(exc)}") from None
     if path is not None:
-        _inspect_sqlite_file(path, create)
+        inspect_sqlite_file(path, create)
         url = "sqlite:///" + str(path)
     try:
         engine = _create_engine(url)
@@ -92,21 +80,6 @@ def open_engine(target: str, create: bool = True) -> Engine:
         engine.dispose()
         raise
     return engine
-
-
-def _inspect_sqlite_file(path: Path, create: bool) -> None:
-    if path.is_dir():
-        raise DatabaseError(f"{path} is a directory, not a database file")
-    if not path.exists():
-        if not create:
-            raise NotFoundError(f"no database at {path} (run `robota-teach init` first)")
-        if not path.parent.exists():
-            raise DatabaseError(f"cannot create {path}: folder {path.parent} does not exist")
-        return
-    with path.open("rb") as handle:
-        head = handle.read(len(SQLITE_MAGIC))
-    if head and head != SQLITE_MAGIC:
-        raise DatabaseError(f"{path} is not a robota-teach database (not an SQLite file)")
 
 
 def sqlite_sync_mode() -> str:

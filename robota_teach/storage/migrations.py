@@ -11,14 +11,12 @@ from collections.abc import Callable
 
 from sqlalchemy import Connection, inspect, select
 
-from robota_teach.core.errors import RobotaTeachError
 from robota_teach.storage import schema
+from robota_teach.storage.layout import SchemaError, check_supported, stamped_version
+
+__all__ = ["MIGRATIONS", "SchemaError", "check_supported", "stored_version", "upgrade"]
 
 Migration = Callable[[Connection], None]
-
-
-class SchemaError(RobotaTeachError):
-    """The database is not one of ours, or was made by a newer version."""
 
 
 def _create_tables(version: int) -> Migration:
@@ -36,24 +34,9 @@ def stored_version(conn: Connection, where: str) -> int:
     """The schema version a database is stamped with; 0 for an empty database."""
     names = set(inspect(conn).get_table_names())
     if schema.meta.name not in names:
-        if names & schema.OUR_TABLE_NAMES or (names and not names <= {"sqlite_sequence"}):
-            raise SchemaError(f"{where} is not a robota-teach database (it has other tables)")
-        return 0
+        return stamped_version(names, None, where)
     rows = dict(conn.execute(select(schema.meta.c.key, schema.meta.c.value)).all())
-    if rows.get("application") != schema.APPLICATION_ID:
-        raise SchemaError(f"{where} is not a robota-teach database")
-    try:
-        return int(rows["schema_version"])
-    except (KeyError, ValueError):
-        raise SchemaError(f"{where} has no valid schema version") from None
-
-
-def check_supported(version: int, where: str) -> None:
-    if version > schema.SCHEMA_VERSION:
-        raise SchemaError(
-            f"{where} has schema version {version}, newer than this robota-teach supports "
-            f"({schema.SCHEMA_VERSION}); upgrade robota-teach to open it"
-        )
+    return stamped_version(names, rows, where)
 
 
 def upgrade(conn: Connection, current: int, target: int = schema.SCHEMA_VERSION) -> int:

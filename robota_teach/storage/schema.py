@@ -18,20 +18,31 @@ from sqlalchemy import (
     UniqueConstraint,
 )
 
-APPLICATION_ID = "robota-teach"
-SCHEMA_VERSION = 2
+from robota_teach.storage import layout
+from robota_teach.storage.layout import (
+    APPLICATION_ID,
+    CHECKPOINTS_TABLE,
+    EVENTS_TABLE,
+    META_TABLE,
+    PROJECTIONS_TABLE,
+    SCHEMA_VERSION,
+    SESSIONS_TABLE,
+)
+
+__all__ = ["APPLICATION_ID", "OUR_TABLE_NAMES", "SCHEMA_VERSION", "TABLES_BY_VERSION",
+           "checkpoints", "events", "meta", "metadata", "projections", "sessions"]
 
 metadata = MetaData()
 
 meta = Table(
-    "rt_meta",
+    META_TABLE,
     metadata,
     Column("key", String(64), primary_key=True),
     Column("value", String(256), nullable=False),
 )
 
 events = Table(
-    "rt_events",
+    EVENTS_TABLE,
     metadata,
     Column("position", BigInteger, primary_key=True, autoincrement=False),
     Column("stream", String(200), nullable=False),
@@ -46,7 +57,7 @@ events = Table(
 )
 
 sessions = Table(
-    "rt_sessions",
+    SESSIONS_TABLE,
     metadata,
     Column("name", String(200), primary_key=True),
     Column("robot", String(20), nullable=False),
@@ -59,7 +70,7 @@ sessions = Table(
 
 # Added in schema version 2.
 projections = Table(
-    "rt_projections",
+    PROJECTIONS_TABLE,
     metadata,
     Column("name", String(200), primary_key=True),
     Column("position", BigInteger, nullable=False),
@@ -67,7 +78,7 @@ projections = Table(
 )
 
 checkpoints = Table(
-    "rt_checkpoints",
+    CHECKPOINTS_TABLE,
     metadata,
     Column("projection", String(200), primary_key=True),
     Column("position", BigInteger, primary_key=True, autoincrement=False),
@@ -79,3 +90,4 @@ TABLES_BY_VERSION: dict[int, tuple[Table, ...]] = {
     2: (projections, checkpoints),
 }
 OUR_TABLE_NAMES = frozenset(t.name for t in metadata.sorted_tables)
+assert OUR_TABLE_NAMES == layout.OUR_TABLE_NAMES, "layout lists every table"

@@ -11,8 +11,8 @@ import dataclasses
 import datetime as dt
 import json
 from collections.abc import Callable, Iterable, Iterator, Sequence
-from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from dataclasses import dataclass
+from typing import Any
 
 from sqlalchemy import Connection, Engine, func, select
 from sqlalchemy.exc import IntegrityError
@@ -29,6 +29,15 @@ from robota_teach.core.validation import check_payload
 from robota_teach.core.wording import unknown
 from robota_teach.storage import schema
 from robota_teach.storage.database import describe, open_engine, write_transaction
+from robota_teach.storage.reading import (
+    EventFilter,
+    SessionInfo,
+    events_sql,
+    session_of,
+    stored_events,
+)
+
+__all__ = ["EventFilter", "EventStore", "RawEvent", "SessionInfo", "utc_now"]
 
 Clock = Callable[[], str]
 EventLike = NewEvent | DomainEvent
@@ -37,28 +46,6 @@ AppendListener = Callable[[Connection, str, list[StoredEvent]], None]
 
 def utc_now() -> str:
     return dt.datetime.now(dt.UTC).isoformat(timespec="microseconds")
-
-
-@dataclass(frozen=True)
-class SessionInfo:
-    name: str
-    robot: str
-    seed: int
-    kind: str
-    parent: str | None
-    created_at: str
-    settings: dict[str, Any] = field(default_factory=dict)
-
-    def to_dict(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "robot": self.robot,
-            "seed": self.seed,
-            "kind": self.kind,
-            "parent": self.parent,
-            "created_at": self.created_at,
-            "settings": self.settings,
-        }
 
 
 @dataclass(frozen=True)
@@ -333,15 +320,12 @@ class EventStore:
         until`` and ``after_version < version <= until_version`` (versions count only with a
         ``stream``). ``None`` leaves a bound open; ``limit`` caps the number of events.
         """
-        query = _event_query(
-            EventFilter(stream, event_type, after, until, after_version, until_version), limit
-        )
+        where = EventFilter(stream, event_type, after, until, after_version, until_version)
         with self.engine.connect() as conn:
-            result = conn.execute(query)
+            sql, params = events_sql(where, limit, _mark(conn))
+            result = conn.exec_driver_sql(sql, tuple(params))
             while rows := result.fetchmany(2000):
-                for position, strm, version, etype, schema_v, payload, tick, at in rows:
-                    event = decode(etype, schema_v, payload)
-                    yield StoredEvent(position, strm, version, etype, schema_v, tick, at, event)
+                yield from stored_events(iter(rows))
 
     def iter_raw(self) -> Iterator[tuple[int, str, int, str, int, str]]:
         """Every event undecoded, in position order: (position, stream, version, type,
@@ -460,41 +444,6 @@ def _insert_sql(conn: Connection) -> str:
     return f"INSERT INTO {schema.events.name} ({columns}) VALUES ({', '.join([mark] * 8)})"
 
 
-class EventFilter(NamedTuple):
-    """Which events a read returns; see :meth:`EventStore.read_all` for the bounds."""
-
-    stream: str | None
-    event_type: str | None
-    after: int
-    until: int | None
-    after_version: int
-    until_version: int | None
-
-
-def _event_query(where: EventFilter, limit: int | None) -> Any:
-    cols = schema.events.c
-    query = select(
-        cols.position, cols.stream, cols.version, cols.event_type, cols.schema_version,
-        cols.payload, cols.tick, cols.recorded_at,
-    ).where(cols.position > where.after)
-    if where.until is not None:
-        query = query.where(cols.position <= where.until)
-    if where.stream is not None:
-        query = query.where(cols.stream == where.stream)
-        if where.after_version:
-            query = query.where(cols.version > where.after_version)
-        if where.until_version is not None:
-            query = query.where(cols.version <= where.until_version)
-    if where.event_type is not None:
-        query = query.where(cols.event_type == where.event_type)
-    query = query.order_by(cols.position)
-    if limit is not None:
-        query = query.limit(limit)
-    return query
-
-
 def _session(row: Any) -> SessionInfo:
-    return SessionInfo(
-        row.name, row.robot, int(row.seed), row.kind, row.parent, row.created_at,
-        json.loads(row.settings),
-    )
+    return session_of((row.name, row.robot, row.seed, row.kind, row.parent, row.created_at,
+                       row.settings))
