@@ -9,6 +9,7 @@ is pure: no I/O, and equal contents give equal state.
 from __future__ import annotations
 
 import base64
+import binascii
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
@@ -344,9 +345,24 @@ class MemoryTable:
         return _check_k(k) or self.effective_k()
 
 
+def pack_floats(values: np.ndarray) -> str:
+    """The base64 of ``values`` as little-endian float64 bytes, in C order (exact)."""
+    return base64.b64encode(np.ascontiguousarray(values, dtype="<f8").tobytes()).decode("ascii")
+
+
+def unpack_floats(text: str) -> np.ndarray:
+    """The float64 values ``pack_floats`` wrote; ValueError if ``text`` is not such a packing."""
+    try:
+        raw = base64.b64decode(text.encode("ascii"), validate=True)
+    except (UnicodeEncodeError, binascii.Error):
+        raise ValueError("is not base64 text") from None
+    if len(raw) % 8:
+        raise ValueError(f"is {len(raw)} bytes, not a whole number of float64 values")
+    return np.frombuffer(raw, dtype="<f8").astype(float)
+
+
 def pack_rows(rows: np.ndarray) -> dict[str, Any]:
-    return {"float64": base64.b64encode(rows.astype("<f8").tobytes()).decode("ascii"),
-            "shape": list(rows.shape)}
+    return {"float64": pack_floats(rows), "shape": list(rows.shape)}
 
 
 def unpack_rows(rows: Any, width: int) -> Any:
@@ -356,8 +372,7 @@ def unpack_rows(rows: Any, width: int) -> Any:
     shape = tuple(int(n) for n in rows["shape"])
     if len(shape) != 2 or shape[1] != width:
         raise ValueError(f"packed rows of shape {shape}, expected (n, {width})")
-    data = np.frombuffer(base64.b64decode(rows["float64"]), dtype="<f8")
-    return data.reshape(shape)
+    return unpack_floats(rows["float64"]).reshape(shape)
 
 
 def _check_k(k: int | None) -> int | None:

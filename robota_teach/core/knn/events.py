@@ -7,8 +7,6 @@ instead of a million JSON numbers). Version 1 stored a list of rows; it is upcas
 
 from __future__ import annotations
 
-import base64
-import binascii
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Annotated, Any
@@ -17,11 +15,11 @@ import numpy as np
 
 from robota_teach.core.errors import InvalidEventError
 from robota_teach.core.events import DomainEvent, JSONDict, event_type, upcaster
-from robota_teach.core.knn._table import MAX_MAGNITUDE
+from robota_teach.core.knn._table import MAX_MAGNITUDE, pack_floats, unpack_floats
 from robota_teach.core.validation import FieldProblem, Length, Text, checker_for
 
 Name = Annotated[str, Text(200)]
-_FLOAT64 = np.dtype("<f8")
+_FLOAT64_BYTES = 8
 
 
 @dataclass(frozen=True)
@@ -54,11 +52,11 @@ class MemoryTableImported(DomainEvent):
     source: str = ""
 
     def __post_init__(self) -> None:
-        expected = len(self.labels) * len(self.feature_names) * _FLOAT64.itemsize
+        expected = len(self.labels) * len(self.feature_names) * _FLOAT64_BYTES
         if isinstance(self.rows, str) and _decoded_size(self.rows) != expected:
             raise InvalidEventError(
                 f"event 'MemoryTableImported': field 'rows': packs "
-                f"{_decoded_size(self.rows) // _FLOAT64.itemsize} values, but "
+                f"{_decoded_size(self.rows) // _FLOAT64_BYTES} values, but "
                 f"{len(self.labels)} rows of {len(self.feature_names)} features need "
                 f"{len(self.labels) * len(self.feature_names)}")
 
@@ -71,22 +69,6 @@ class MemoryTableImported(DomainEvent):
     def matrix(self) -> np.ndarray:
         """The rows as an (n, features) float array."""
         return unpack_floats(self.rows).reshape(len(self.labels), len(self.feature_names))
-
-
-def pack_floats(values: np.ndarray) -> str:
-    return base64.b64encode(np.ascontiguousarray(values, dtype=_FLOAT64).tobytes()).decode(
-        "ascii")
-
-
-def unpack_floats(text: str) -> np.ndarray:
-    """The float64 values ``pack_floats`` wrote; ValueError if ``text`` is not such a packing."""
-    try:
-        raw = base64.b64decode(text.encode("ascii"), validate=True)
-    except (UnicodeEncodeError, binascii.Error):
-        raise ValueError("is not base64 text") from None
-    if len(raw) % _FLOAT64.itemsize:
-        raise ValueError(f"is {len(raw)} bytes, not a whole number of float64 values")
-    return np.frombuffer(raw, dtype=_FLOAT64).astype(float)
 
 
 def _decoded_size(text: str) -> int:
