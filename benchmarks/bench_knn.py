@@ -161,9 +161,10 @@ def bench_size(
     }
 
 
-def bench_cli_query(rng: np.random.Generator, n: int = 10_000, repeats: int = 5
+def bench_cli_query(rng: np.random.Generator, n: int = 10_000, repeats: int = 9
                     ) -> tuple[float, float]:
-    """Whole-process `memory query` on an n-row table vs timbl on a one-line test file."""
+    """Whole-process `memory query` on an n-row table vs timbl on a one-line test file, run
+    alternately (so a change in the machine's load falls on both alike); medians."""
     X, labels = khepera_like(rng, n)
     query, _ = khepera_like(rng, 1)
     with tempfile.TemporaryDirectory() as tmp:
@@ -176,9 +177,14 @@ def bench_cli_query(rng: np.random.Generator, n: int = 10_000, repeats: int = 5
                         "--competence", "T"], check=True, capture_output=True)
         state = ",".join(f"f{i}={v!r}" for i, v in enumerate(query[0].tolist(), start=1))
         command = [*cli, "query", "s", "T", "--state", state, "--k", str(K), "--json"]
-        ours, out = median_time(lambda: subprocess.run(command, check=True, capture_output=True,
-                                                       text=True).stdout, repeats)
-        timbl, timbl_labels = median_time(lambda: run_timbl(workdir)[1], repeats)
+        ours_times, timbl_times = [], []
+        for _ in range(repeats):
+            seconds, out = median_time(lambda: subprocess.run(
+                command, check=True, capture_output=True, text=True).stdout, 1)
+            ours_times.append(seconds)
+            seconds, timbl_labels = median_time(lambda: run_timbl(workdir)[1], 1)
+            timbl_times.append(seconds)
+        ours, timbl = statistics.median(ours_times), statistics.median(timbl_times)
     label = json.loads(str(out))["label"]
     assert [label] == timbl_labels, f"query label {label!r}, timbl {timbl_labels}"
     return ours, timbl
@@ -232,9 +238,9 @@ def main() -> None:
     print("predictions identical to timbl at every size (in process, script and CLI)")
     print("timbl/cli > 1 means `memory import` + `memory classify` beat timbl's whole run")
     ours_query, timbl_query = bench_cli_query(rng)
-    print(f"whole-process `memory query` on 10000 rows: {ours_query:.3f} s median, timbl on a "
-          f"one-line test file {timbl_query:.3f} s: ratio {ours_query / timbl_query:.2f} "
-          "(target <= 1.5)")
+    print(f"whole-process `memory query` on 10000 rows: {ours_query:.3f} s median of 9, timbl "
+          f"on a one-line test file {timbl_query:.3f} s (alternated): ratio "
+          f"{ours_query / timbl_query:.2f} (target <= 1.5)")
     single = bench_single_query(rng)
     print(f"single query against 10000 rows: median {single * 1e3:.3f} ms (target <= 1 ms)")
 
