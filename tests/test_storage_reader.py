@@ -60,6 +60,9 @@ def test_the_reader_answers_sessions_heads_and_checkpoints_as_the_store(filled: 
         with reader:
             assert reader.get_session("k") == store.get_session("k")
             assert reader.get_session("k").settings == {"world": "empty"}
+            assert reader.list_sessions() == store.list_sessions()
+            assert reader.list_sessions("teaching") == store.list_sessions("teaching")
+            assert reader.list_sessions("run") == store.list_sessions("run") == []
             assert reader.head_position() == store.head_position() == 12
             for at in (0, 3, 4, 8, 9, 100):
                 assert reader.nearest_checkpoint("memory:a", at=at) == \

@@ -39,7 +39,8 @@ def _close_sessions(message: str, ctx: Any) -> str:
 
     missing = re.fullmatch(r"no session named '(.+)'", message)
     root = ctx.find_root() if ctx is not None else None
-    store = root.obj.get("store") if root is not None and isinstance(root.obj, dict) else None
+    opened = root.obj if root is not None and isinstance(root.obj, dict) else {}
+    store = opened.get("store") or opened.get("reader")
     if missing is None or store is None:
         return ""
     try:
@@ -63,6 +64,10 @@ def _describe(exc: BaseException, target: str | None) -> tuple[str, int] | None:
         return damaged or f"database error: {first_line(exc)}", 1
     if sa_exc is not None and isinstance(exc, sa_exc.SQLAlchemyError):
         return f"database error: {first_line(exc)}", 1
+    sqlite = sys.modules.get("sqlite3")  # the plain reader's driver (storage.reading)
+    if sqlite is not None and isinstance(exc, sqlite.DatabaseError):
+        damaged = damaged_message(exc, target)
+        return damaged or f"database error: {first_line(exc)}", 1
     if isinstance(exc, UnicodeDecodeError):
         return "a file given is not UTF-8 text", 1
     if isinstance(exc, OSError):

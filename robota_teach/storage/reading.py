@@ -114,6 +114,8 @@ class EventReader(Protocol):
 
     def get_session(self, name: str) -> SessionInfo: ...
 
+    def list_sessions(self, kind: str | None = None) -> list[SessionInfo]: ...
+
     def head_position(self) -> int: ...
 
     def nearest_checkpoint(self, name: str, *, at: int) -> tuple[int, str] | None: ...
@@ -148,6 +150,13 @@ class SqliteReader:
         if row is None:
             raise NotFoundError(f"no session named {name!r}")
         return session_of(row)
+
+    def list_sessions(self, kind: str | None = None) -> list[SessionInfo]:
+        """Every session, oldest first; only those of ``kind`` when given."""
+        where, params = ("WHERE kind = ? ", (kind,)) if kind is not None else ("", ())
+        rows = self.connection.execute(f"SELECT {SESSION_COLUMNS} FROM {SESSIONS_TABLE} {where}"
+                                       "ORDER BY created_at, name", params)
+        return [session_of(row) for row in rows]
 
     def head_position(self) -> int:
         row = self._one(f"SELECT coalesce(max(position), 0) FROM {EVENTS_TABLE}")
