@@ -198,9 +198,13 @@ class EventStore:
 
     def save_projection(self, conn: Connection, name: str, position: int, state: str) -> None:
         """Record a projection's state and last applied position, in the caller's transaction."""
-        table = schema.projections
-        conn.execute(table.delete().where(table.c.name == name))
-        conn.execute(table.insert(), {"name": name, "position": position, "state": state})
+        mark, table = _mark(conn), schema.projections.name
+        conn.exec_driver_sql(  # one statement, written once: this runs at every append
+            f"INSERT INTO {table} (name, position, state) VALUES ({mark}, {mark}, {mark}) "
+            "ON CONFLICT (name) DO UPDATE SET position = excluded.position, "
+            "state = excluded.state",
+            (name, position, state),
+        )
 
     def load_projection(self, name: str) -> tuple[int, str] | None:
         """The stored ``(position, state)`` of a projection, or None if it was never saved."""
@@ -208,11 +212,11 @@ class EventStore:
             return self.load_projection_in(conn, name)
 
     def load_projection_in(self, conn: Connection, name: str) -> tuple[int, str] | None:
-        table = schema.projections
-        row = conn.execute(
-            select(table.c.position, table.c.state).where(table.c.name == name)
+        row = conn.exec_driver_sql(
+            f"SELECT position, state FROM {schema.projections.name} WHERE name = {_mark(conn)}",
+            (name,),
         ).first()
-        return None if row is None else (int(row.position), row.state)
+        return None if row is None else (int(row[0]), row[1])
 
     def clear_projection(self, conn: Connection, name: str) -> None:
         """Forget a projection's tracked state and all its checkpoints (before a rebuild)."""
