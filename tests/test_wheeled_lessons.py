@@ -9,12 +9,14 @@ case the learner keeps within the stated following distance of the teacher at ev
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
 
 from robota_teach.app.wheeled import teach_in_process
 from robota_teach.app.wheeled_eval import following
+from robota_teach.core.events import encode
 from robota_teach.core.wheeled import network
 from robota_teach.core.wheeled.evaluation import (
     evaluate_places,
@@ -22,7 +24,9 @@ from robota_teach.core.wheeled.evaluation import (
     quiet_copy,
     travel_delays,
 )
+from robota_teach.core.wheeled.events import LeaderDriven
 from robota_teach.core.wheeled.lesson_format import Lesson
+from robota_teach.sim.wheeled.pilot import WAIT_AT
 from robota_teach.sim.wheeled.world import WheeledWorld
 
 LESSONS = Path(__file__).resolve().parent.parent / "robota_teach" / "lessons"
@@ -68,3 +72,20 @@ def test_the_tour_records_a_travel_time_as_measured():
     recorded = [r for r in rows if r["recorded_s"] is not None and r["measured_mean_s"]]
     assert recorded
     assert min(abs(r["recorded_s"] - r["measured_mean_s"]) for r in recorded) <= 1.0
+
+
+@pytest.mark.slow
+def test_a_lesson_with_a_waiting_teacher_gives_the_same_bytes_for_the_same_seed():
+    def bytes_of(seed: int) -> tuple[list[str], bytes, int]:
+        world, _lesson = taught("wheeled-tour", seed)
+        gaps = {s.tick: math.hypot(s.teacher.x - s.learner.x, s.teacher.y - s.learner.y)
+                for s in world.samples}
+        waits = sum(1 for e in world.log if isinstance(e.event, LeaderDriven)
+                    and e.event.command == "stop" and gaps.get(e.tick - 1, 0.0) > WAIT_AT)
+        return ([f"{e.tick}:{encode(e.event)}" for e in world.log],
+                world.net.matrices_bytes(), waits)
+
+    first = bytes_of(2)
+    assert first[2] > 0  # the teacher waited for its learner
+    assert bytes_of(2) == first
+    assert bytes_of(3)[:2] != first[:2]

@@ -145,7 +145,8 @@ def export(
 
     parquet and csv: one row per step with named columns; mcap: JSON messages for Foxglove;
     lerobot: a LeRobot v2.1 dataset of a Khepera session's moulding episodes (of a run: its
-    steps, one episode). parquet, mcap and lerobot need
+    steps, one episode). A wheeled session's step is a detector or radio event, with both
+    robots' poses (no lerobot). parquet, mcap and lerobot need
     `pip install 'robota-teach[export]'`. Retracted events (dropped episodes, undone acts)
     are left out unless --include-retracted is given; only a jsonl file with every event can be
     imported again.
