@@ -243,16 +243,6 @@ def run_trial(plan: EvaluationPlan, index: int) -> TrialResult:
                        run.kept() if plan.keep else None)
 
 
-def _run_chunk(plan: EvaluationPlan, indices: list[int]) -> list[TrialResult]:
-    return [run_trial(plan, i) for i in indices]
-
-
-def chunks(trials: int, jobs: int) -> list[list[int]]:
-    """Trial indices in consecutive chunks, a few per worker (fewer pickled plans)."""
-    size = max(1, -(-trials // (4 * jobs)))
-    return [list(range(i, min(i + size, trials))) for i in range(0, trials, size)]
-
-
 def run_trials(plan: EvaluationPlan, trials: int, jobs: int = 1,
                progress: TrialProgress | None = None) -> list[TrialResult]:
     """Every trial's result, in trial order, however many ``jobs`` ran them.
@@ -277,8 +267,11 @@ def _batches(plan: EvaluationPlan, trials: int, jobs: int) -> Iterator[list[Tria
         return
     from joblib import Parallel, delayed
 
+    # One trial per task: trial times vary several-fold (a search may run to its cap), so
+    # handing them out one at a time keeps both workers busy to the end.
     parallel = Parallel(n_jobs=jobs, return_as="generator")
-    yield from parallel(delayed(_run_chunk)(plan, c) for c in chunks(trials, jobs))
+    for result in parallel(delayed(run_trial)(plan, i) for i in range(trials)):
+        yield [result]
 
 
 def check_limits(trials: int, steps: int, jobs: int) -> None:
