@@ -13,79 +13,26 @@ import re
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any
 
 import pytest
 
 from tests.cli_helpers import cli
-
-TEACHING = (
-    ("session", "new", "k", "--robot", "khepera", "--world", "obstacle-room", "--seed", "3"),
-    ("learn", "k", "start", "--level", "task", "--label", "Avoid"),
-    ("mould", "k", "forward", "--times", "2"),
-    ("scaffold", "k", "robot-move", "--x", "40", "--y", "42", "--heading-deg", "90"),
-    ("mould", "k", "forward", "--times", "2"),
-    ("mould", "k", "turn_left", "--times", "2"),
-    ("goal", "k"),
-    ("learn", "k", "stop"),
-    ("session", "new", "d", "--robot", "robota"),
-    ("show", "d", "hand-left"),
-    ("wait", "d", "10"),
-    ("press", "d", "2"),
-    ("wait", "d", "40"),
+from tests.exact_output_helpers import (
+    EVENT_LINE,
+    FEATURE_FLOATS,
+    data,
+    lines,
+    out,
+    refused,
+    shape,
+    teach,
 )
 
 
 @pytest.fixture(scope="module")
 def taught(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A Khepera session ``k`` (one Avoid episode: 6 moulds around a move, a goal) and a Robota
-    session ``d`` (a movement, a key press); only read by the tests below."""
-    db = tmp_path_factory.mktemp("exact") / "teach.db"
-    for args in TEACHING:
-        result = cli(db, *args)
-        assert result.exit_code == 0, (args, result.stderr)
-    return db
-
-
-def out(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    assert result.stderr == ""
-    return result.stdout
-
-
-def lines(text: str) -> list[str]:
-    return [line.rstrip() for line in text.splitlines()]
-
-
-def data(db: Path, *args: str) -> Any:
-    return json.loads(out(db, *args, "--json"))
-
-
-def refused(db: Path, *args: str) -> str:
-    """The one line a refusal prints (exit 1, nothing on stdout)."""
-    result = cli(db, *args)
-    assert (result.exit_code, result.stdout) == (1, ""), result.stdout
-    assert result.stderr.count("\n") == 1
-    return result.stderr
-
-
-def shape(value: Any, depth: int = 3) -> Any:
-    """A JSON value's schema: keys and value types, ``depth`` objects down (a list by the shape
-    its items share)."""
-    if isinstance(value, dict):
-        return {k: shape(v, depth - 1) for k, v in value.items()} if depth else "object"
-    if isinstance(value, list):
-        shapes = [shape(v, depth) for v in value]
-        assert all(s == shapes[0] for s in shapes), "a list of unlike items"
-        return shapes[:1]
-    return {type(None): "null", bool: "bool", int: "int", float: "float", str: "str"}[type(value)]
-
-
-FEATURE_FLOATS = {name: "float" for name in (
-    "arm_up", "bar_size", "bar_std", "bars_seen", "gripper_open", "light_angle",
-    "light_distance", "object_in_gripper", "repulsive_angle", "repulsive_force", "resistivity")}
-EVENT_LINE = {"position": "int", "summary": "str", "tick": "int", "type": "str", "version": "int"}
+    """The sessions ``k`` and ``d`` (see ``teach``); only read by the tests below."""
+    return teach(tmp_path_factory.mktemp("exact"))
 
 
 STATUS_K = """\
@@ -188,118 +135,6 @@ DRAMA_D = """\
 9 connections over 23 units; erased modality pairs: none
 DRAMA preset robust; deviations on: flip_ratio, cf_confirming, robust_tp, cues_are_inputs, inputs_associate, cue_wta, replay_episode, fire_at_delay, relative_e, fixed_exempt, quiet_learning
 """
-
-MEMORY_SHOW_K = """\
-Avoid in k at position 22: 7 rows, k = 1 (k rule)
-                weights
-┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
-┃ feature           ┃ information gain ┃
-┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
-│ repulsive_force   │ 1.378783         │
-│ repulsive_angle   │ 1.378783         │
-│ light_distance    │ 0.000000         │
-│ light_angle       │ 0.000000         │
-│ bars_seen         │ 0.000000         │
-│ bar_size          │ 0.000000         │
-│ bar_std           │ 0.000000         │
-│ arm_up            │ 0.000000         │
-│ gripper_open      │ 0.000000         │
-│ object_in_gripper │ 0.000000         │
-│ resistivity       │ 0.000000         │
-└───────────────────┴──────────────────┘
-                                                                                     rows
-┏━━━┳━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┳━━━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓
-┃ # ┃ label     ┃ repulsive_force ┃ repulsive_angle ┃ light_distance ┃ light_angle ┃ bars_seen ┃ bar_size ┃ bar_std ┃ arm_up ┃ gripper_open ┃ object_in_gripper ┃ resistivity ┃
-┡━━━╇━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━╇━━━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━┩
-│ 0 │ forward   │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 1 │ forward   │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 2 │ forward   │ 616.506         │ -0.00732335     │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 3 │ forward   │ 1005.51         │ -0.008302       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 4 │ turn_left │ 1639.81         │ 0.0868967       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 5 │ turn_left │ 1694.68         │ -0.103303       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 6 │ @goal     │ 1647.43         │ -0.210627       │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-└───┴───────────┴─────────────────┴─────────────────┴────────────────┴─────────────┴───────────┴──────────┴─────────┴────────┴──────────────┴───────────────────┴─────────────┘
-"""
-
-MEMORY_SHOW_K_AT_5 = """\
-Avoid in k at position 5: 2 rows, k = 1 (k rule)
-                weights
-┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
-┃ feature           ┃ information gain ┃
-┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
-│ repulsive_force   │ 0.000000         │
-│ repulsive_angle   │ 0.000000         │
-│ light_distance    │ 0.000000         │
-│ light_angle       │ 0.000000         │
-│ bars_seen         │ 0.000000         │
-│ bar_size          │ 0.000000         │
-│ bar_std           │ 0.000000         │
-│ arm_up            │ 0.000000         │
-│ gripper_open      │ 0.000000         │
-│ object_in_gripper │ 0.000000         │
-│ resistivity       │ 0.000000         │
-└───────────────────┴──────────────────┘
-                                                                                    rows
-┏━━━┳━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┳━━━━━━━━━━━┳━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━━┳━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━┓
-┃ # ┃ label   ┃ repulsive_force ┃ repulsive_angle ┃ light_distance ┃ light_angle ┃ bars_seen ┃ bar_size ┃ bar_std ┃ arm_up ┃ gripper_open ┃ object_in_gripper ┃ resistivity ┃
-┡━━━╇━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━╇━━━━━━━━━━━╇━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━━╇━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━┩
-│ 0 │ forward │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-│ 1 │ forward │ 0               │ 0               │ 150            │ 0           │ 0         │ 0        │ 0       │ 1      │ 0            │ 0                 │ 0           │
-└───┴─────────┴─────────────────┴─────────────────┴────────────────┴─────────────┴───────────┴──────────┴─────────┴────────┴──────────────┴───────────────────┴─────────────┘
-"""
-
-MEMORY_QUERY_K = """\
-chosen: turn_left (k = 1, votes: turn_left 1)
-features left out, taken as the table's median: light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-                  level 1: distance 1.50935
-┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━┳━━━━━━━┳━━━━━━━━━━━━━━━━━━━━━━┓
-┃ feature           ┃ weight  ┃ query ┃ row 4: turn_left     ┃
-┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━╇━━━━━━━╇━━━━━━━━━━━━━━━━━━━━━━┩
-│ repulsive_force   │ 1.37878 │ 3000  │ 1639.81 (1.10665)    │
-│ repulsive_angle   │ 1.37878 │ 0     │ 0.0868967 (0.402697) │
-│ light_distance    │ 0       │ 150   │ 150 (0)              │
-│ light_angle       │ 0       │ 0     │ 0 (0)                │
-│ bars_seen         │ 0       │ 0     │ 0 (0)                │
-│ bar_size          │ 0       │ 0     │ 0 (0)                │
-│ bar_std           │ 0       │ 0     │ 0 (0)                │
-│ arm_up            │ 0       │ 1     │ 1 (0)                │
-│ gripper_open      │ 0       │ 0     │ 0 (0)                │
-│ object_in_gripper │ 0       │ 0     │ 0 (0)                │
-│ resistivity       │ 0       │ 0     │ 0 (0)                │
-└───────────────────┴─────────┴───────┴──────────────────────┘
-                weights
-┏━━━━━━━━━━━━━━━━━━━┳━━━━━━━━━━━━━━━━━━┓
-┃ feature           ┃ information gain ┃
-┡━━━━━━━━━━━━━━━━━━━╇━━━━━━━━━━━━━━━━━━┩
-│ repulsive_force   │ 1.378783         │
-│ repulsive_angle   │ 1.378783         │
-│ light_distance    │ 0.000000         │
-│ light_angle       │ 0.000000         │
-│ bars_seen         │ 0.000000         │
-│ bar_size          │ 0.000000         │
-│ bar_std           │ 0.000000         │
-│ arm_up            │ 0.000000         │
-│ gripper_open      │ 0.000000         │
-│ object_in_gripper │ 0.000000         │
-│ resistivity       │ 0.000000         │
-└───────────────────┴──────────────────┘
-"""
-
-MEMORY_DIFF_K = """\
-Avoid: 2 -> 7 rows, 5 added, 0 removed
-  + forward: repulsive_force=616.506, repulsive_angle=-0.00732335, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  + forward: repulsive_force=1005.51, repulsive_angle=-0.008302, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  + turn_left: repulsive_force=1639.81, repulsive_angle=0.0868967, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  + turn_left: repulsive_force=1694.68, repulsive_angle=-0.103303, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  + @goal: repulsive_force=1647.43, repulsive_angle=-0.210627, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  weight repulsive_force: 0.000000 -> 1.378783
-  weight repulsive_angle: 0.000000 -> 1.378783
-  prediction forward -> turn_left at repulsive_force=1639.81, repulsive_angle=0.0868967, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  prediction forward -> @goal at repulsive_force=1647.43, repulsive_angle=-0.210627, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-  prediction forward -> turn_left at repulsive_force=1694.68, repulsive_angle=-0.103303, light_distance=150, light_angle=0, bars_seen=0, bar_size=0, bar_std=0, arm_up=1, gripper_open=0, object_in_gripper=0, resistivity=0
-"""
-
-# ---- status ---------------------------------------------------------------------------------
 
 def test_status_of_a_khepera_session(taught: Path) -> None:
     assert out(taught, "status", "k") == STATUS_K
@@ -434,81 +269,6 @@ def test_drama_show_json(taught: Path) -> None:
     assert shown["strongest"][1] == {"cf": 1.0, "delay_ticks": 11.0,
                                      "dst": "key:2", "fixed": False, "src": "ir:chest_right",
                                      "tp": 0.8007313507497958}
-
-
-# ---- memory show, query, diff -----------------------------------------------------------------
-
-def test_memory_show(taught: Path) -> None:
-    assert lines(out(taught, "memory", "show", "k", "Avoid")) == MEMORY_SHOW_K.splitlines()
-    assert lines(out(taught, "memory", "show", "k", "Avoid", "--at", "5")) == \
-        MEMORY_SHOW_K_AT_5.splitlines()
-
-
-def test_memory_show_json(taught: Path) -> None:
-    shown = data(taught, "memory", "show", "k", "Avoid")
-    assert shape(shown) == {"at": "int", "competence": "str", "include_retracted": "bool",
-                            "k": "int", "k_rule": "bool",
-                            "rows": [{"features": FEATURE_FLOATS, "label": "str"}],
-                            "session": "str", "size": "int", "weights": FEATURE_FLOATS}
-    assert [row["label"] for row in shown["rows"]] == [
-        "forward", "forward", "forward", "forward", "turn_left", "turn_left", "@goal"]
-    assert (shown["at"], shown["k"], shown["k_rule"], shown["size"]) == (22, 1, True, 7)
-    assert shown["weights"]["repulsive_angle"] == 1.3787834934861753
-
-
-def test_memory_query(taught: Path) -> None:
-    shown = out(taught, "memory", "query", "k", "Avoid", "--state",
-                "repulsive_force=3000,repulsive_angle=0", "--fill", "typical")
-    assert lines(shown) == MEMORY_QUERY_K.splitlines()
-
-
-def test_memory_query_json(taught: Path) -> None:
-    answer = data(taught, "memory", "query", "k", "Avoid", "--state",
-                  "repulsive_force=3000,repulsive_angle=0", "--fill", "typical")
-    filled = {k: v for k, v in FEATURE_FLOATS.items()
-              if k not in ("repulsive_force", "repulsive_angle")}
-    assert shape(answer) == {
-        "at": "int", "competence": "str", "filled": filled, "k": "int", "label": "str",
-        "levels": [{"distance": "float", "level": "int", "rows": [
-            {"contributions": ["float"], "distance": "float", "features": ["float"],
-             "index": "int", "label": "str"}]}],
-        "session": "str", "state": FEATURE_FLOATS, "tie_break": "null",
-        "votes": {"turn_left": "int"}, "weights": FEATURE_FLOATS}
-    assert (answer["label"], answer["votes"], answer["levels"][0]["rows"][0]["index"]) == \
-        ("turn_left", {"turn_left": 1}, 4)
-    assert answer["filled"]["light_distance"] == 150.0 and answer["filled"]["arm_up"] == 1.0
-
-
-def test_memory_diff(taught: Path) -> None:
-    assert out(taught, "memory", "diff", "k", "Avoid", "--from", "5", "--to", "11") == \
-        MEMORY_DIFF_K
-    assert out(taught, "memory", "diff", "k", "Avoid", "--from", "11", "--to", "22") == \
-        "Avoid: no difference (7 rows)\n"
-
-
-def test_memory_diff_json(taught: Path) -> None:
-    diff = data(taught, "memory", "diff", "k", "Avoid", "--from", "5", "--to", "11")
-    assert shape(diff) == {
-        "competence": "str", "from": "int", "k_changed": "null",
-        "predictions_flipped": [{"from": "str", "state": FEATURE_FLOATS, "to": "str"}],
-        "probes": "int", "rows_added": [{"features": FEATURE_FLOATS, "label": "str"}],
-        "rows_removed": [], "session": "str", "size": {"from": "int", "to": "int"},
-        "to": "int", "weights_changed": {"repulsive_angle": {"from": "float", "to": "float"},
-                                         "repulsive_force": {"from": "float", "to": "float"}}}
-    assert (diff["size"], diff["probes"]) == ({"from": 2, "to": 7}, 6)
-    assert [(f["from"], f["to"]) for f in diff["predictions_flipped"]] == [
-        ("forward", "turn_left"), ("forward", "@goal"), ("forward", "turn_left")]
-
-
-@pytest.mark.parametrize("args", [
-    ("memory", "show", "d", "Avoid"),
-    ("memory", "query", "d", "Avoid", "--state", "repulsive_force=1"),
-    ("memory", "diff", "d", "Avoid", "--from", "13", "--to", "22"),
-])
-def test_memory_commands_refuse_a_robota_session_in_one_line(taught: Path,
-                                                             args: tuple[str, ...]) -> None:
-    assert refused(taught, *args) == ("Error: session 'd' is a robota session; memory tables "
-                                      "are Khepera's (use `drama show` for a Robota)\n")
 
 
 # ---- results as words: run, replay ----------------------------------------------------------
