@@ -43,6 +43,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from robota_teach.core.drama import _bias
 from robota_teach.core.drama import _io as drama_io
 from robota_teach.core.drama._learning import Slots, associate
 from robota_teach.core.drama._params import Connection, DramaParams, check_units, modality
@@ -380,12 +381,8 @@ class Drama:
         s, d = self._unit(src), self._unit(dst)
         if s == d:
             raise ValidationError("a fixed connection needs two different units")
-        low, high = self._lag, self._mem + self._lag
-        if isinstance(delay, bool) or not isinstance(delay, int) or not low <= delay <= high:
-            raise ValidationError(f"fixed delay must be an int in {low}..{high}, got {delay!r}")
-        value = self.params.fixed_cf if cf is None else float(cf)
-        if not (value > 0 and math.isfinite(value)):
-            raise ValidationError(f"fixed cf must be positive, got {cf!r}")
+        delays = range(self._lag, self._mem + self._lag + 1)
+        value = _bias.fixed_cf(delay, cf, delays, self.params.fixed_cf)
         for m in self._slot_matrices():
             m[s, d] = 0.0
         self._tp[s, d] = self.params.decay ** (delay - self._lag)
@@ -401,11 +398,7 @@ class Drama:
         """Remove all connections between two modalities (both directions) and block their
         relearning; fixed ones too unless ``keep_fixed``. Returns how many were removed."""
         ma, mb = self._modality_pos(modality_a), self._modality_pos(modality_b)
-        pair = np.outer(self._mod == ma, self._mod == mb)
-        pair |= pair.T
-        np.fill_diagonal(pair, False)
-        if keep_fixed:
-            pair &= ~self._fixed
+        pair = _bias.erase_mask(self._mod, ma, mb, self._fixed, keep_fixed)
         removed = int(np.count_nonzero(pair & ((self._cf > 0) | self._fixed)))
         for m in self._slot_matrices():
             m[pair] = 0.0
@@ -421,9 +414,7 @@ class Drama:
 
     @property
     def erased_pairs(self) -> tuple[tuple[str, str], ...]:
-        rows, cols = np.nonzero(np.triu(self._blocked))
-        mods = self._modalities
-        return tuple((mods[r], mods[c]) for r, c in zip(rows, cols, strict=True))
+        return _bias.blocked_pairs(self._blocked, self._modalities)
 
     def _modality_pos(self, name: str) -> int:
         if name not in self._modalities:
