@@ -244,6 +244,12 @@ STREAM_CASES: dict[str, tuple[Mutation, str]] = {
                         "line 2: the first event must be SessionStarted"),
     "robota event in khepera": (insert(3, event("KeyPressed", {"key": 1})),
                                 "line 4: a khepera session cannot hold KeyPressed"),
+    "wheeled event in khepera": (insert(3, event("LearnerSensed",
+                                                 {"unit": "bumper", "value": 1, "tick": 3})),
+                                 "line 4: a khepera session cannot hold LearnerSensed"),
+    "wheeled word in khepera": (insert(3, event("WordSpoken",
+                                                {"word": "move", "speaker": "human"})),
+                                "line 4: a khepera session cannot hold WordSpoken"),
     "run event in teaching": (
         insert(3, event("RunStepped", {"step": 0, "state": [0.0] * 11, "chain": ["forward"],
                                        "collided": False})),

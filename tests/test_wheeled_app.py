@@ -228,3 +228,17 @@ def test_status_shows_both_robots_what_the_learner_heard_and_its_memory(store, d
     cli(db_path, "retract", "w", "--from", str(spoken[0]), "--to", "22", "--reason", "test")
     after = json.loads(cli(db_path, "status", "w", "--json").stdout)
     assert after["learned_connections"] == 0 and after["heard"] == view["heard"]
+
+
+@pytest.mark.parametrize("payload, field", [
+    ({"unit": "bumper", "value": 2, "tick": 3}, "value"),
+    ({"unit": "bumper", "value": 1, "tick": -1}, "tick"),
+])
+def test_a_detector_change_is_a_bit_at_a_tick(payload: dict, field: str) -> None:
+    from robota_teach.core.errors import InvalidEventError
+    from robota_teach.core.validation import check_payload
+    from robota_teach.core.wheeled.events import LearnerActed, LearnerSensed, TeacherSensed
+
+    for cls in (LearnerSensed, LearnerActed, TeacherSensed):
+        with pytest.raises(InvalidEventError, match=f"field '{field}'"):
+            check_payload(cls, payload)

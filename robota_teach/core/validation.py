@@ -106,6 +106,8 @@ class Text:
 
 NonNegative = Between(0, INT64_MAX)
 Positive = Between(1, INT64_MAX)
+Tick = typing.Annotated[int, NonNegative]
+Bit = typing.Annotated[int, OneOf((0, 1))]
 
 
 # ---- checking a payload ---------------------------------------------------------------------

@@ -15,13 +15,11 @@ from dataclasses import dataclass, field
 from typing import Annotated, Any
 
 from robota_teach.core.events import DomainEvent, event_type
-from robota_teach.core.validation import Between, NonNegative, OneOf, Positive
+from robota_teach.core.validation import Between, Bit, Positive, Tick
 
 ROBOTA = {"robots": ("robota",)}
 TEACHING = {"robots": ("robota",), "kinds": ("teaching",)}
 Key = Annotated[int, Positive]
-Tick = Annotated[int, NonNegative]
-Bit = Annotated[int, OneOf((0, 1))]
 
 
 @event_type("KeyPressed", version=1, **ROBOTA)

@@ -15,12 +15,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from robota_teach.core.events import DomainEvent, event_type
+from robota_teach.core.validation import Bit, Tick
+
+WHEELED = {"robots": ("wheeled",)}
 
 SPEAKERS = ("teacher", "human")
 SENDERS = ("teacher", "human", "learner")
 
 
-@event_type("WordSpoken", version=1)
+@event_type("WordSpoken", version=1, **WHEELED)
 @dataclass(frozen=True)
 class WordSpoken(DomainEvent):
     """``speaker`` (``teacher``: the teacher robot's planner; ``human``) said ``word``.
@@ -33,7 +36,7 @@ class WordSpoken(DomainEvent):
     speaker: str
 
 
-@event_type("LeaderDriven", version=1)
+@event_type("LeaderDriven", version=1, **WHEELED)
 @dataclass(frozen=True)
 class LeaderDriven(DomainEvent):
     """A silent drive command (``move``, ``turn_left``, ...) to the teacher robot's motors."""
@@ -41,50 +44,47 @@ class LeaderDriven(DomainEvent):
     command: str
 
 
-@event_type("TimePassed", version=1)
+@event_type("TimePassed", version=1, **WHEELED)
 @dataclass(frozen=True)
 class TimePassed(DomainEvent):
     ticks: int
 
 
-@event_type("LearnerSensed", version=1)
 @dataclass(frozen=True)
-class LearnerSensed(DomainEvent):
-    """A learner sensor bit changed; a change to 1 is an input to its DRAMA unit."""
+class _BitChanged(DomainEvent):
+    """An event detector's bit ``unit`` changed to ``value`` at ``tick``."""
 
     unit: str
-    value: int
-    tick: int
+    value: Bit
+    tick: Tick
 
 
-@event_type("LearnerActed", version=1)
+@event_type("LearnerSensed", version=1, **WHEELED)
 @dataclass(frozen=True)
-class LearnerActed(DomainEvent):
+class LearnerSensed(_BitChanged):
+    """A learner sensor bit changed; a change to 1 is an input to its DRAMA unit."""
+
+
+@event_type("LearnerActed", version=1, **WHEELED)
+@dataclass(frozen=True)
+class LearnerActed(_BitChanged):
     """A learner motor bit changed (the motor now runs that command); a change to 1 is an
     input to its unit, one tick after the network fired the command."""
 
-    unit: str
-    value: int
-    tick: int
 
-
-@event_type("TeacherSensed", version=1)
+@event_type("TeacherSensed", version=1, **WHEELED)
 @dataclass(frozen=True)
-class TeacherSensed(DomainEvent):
-    unit: str
-    value: int
-    tick: int
+class TeacherSensed(_BitChanged):
+    """A teacher robot sensor bit changed."""
 
 
-@event_type("TeacherActed", version=1)
+@event_type("TeacherActed", version=1, **WHEELED)
 @dataclass(frozen=True)
-class TeacherActed(DomainEvent):
-    unit: str
-    value: int
-    tick: int
+class TeacherActed(_BitChanged):
+    """A teacher robot motor bit changed."""
 
 
-@event_type("RadioSent", version=1)
+@event_type("RadioSent", version=1, **WHEELED)
 @dataclass(frozen=True)
 class RadioSent(DomainEvent):
     """``sender``'s transmitter put ``bits`` (the word ``word``) on the air.
@@ -102,7 +102,7 @@ class RadioSent(DomainEvent):
     fault: str = ""
 
 
-@event_type("VocabularyChecked", version=1)
+@event_type("VocabularyChecked", version=1, **WHEELED)
 @dataclass(frozen=True)
 class VocabularyChecked(DomainEvent):
     """The lesson's teacher checked one vocabulary with learning paused, after ``round``."""
@@ -113,7 +113,7 @@ class VocabularyChecked(DomainEvent):
     total: int
 
 
-@event_type("TeacherConfigured", version=1)
+@event_type("TeacherConfigured", version=1, **WHEELED)
 @dataclass(frozen=True)
 class TeacherConfigured(DomainEvent):
     """The teacher robot was set up for a lesson: which vocabularies' percepts it names by
