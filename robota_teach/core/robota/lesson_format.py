@@ -6,13 +6,13 @@ Every error names the file, the line and the field, e.g.
 
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
 from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.lesson_lines import field_line
 from robota_teach.core.robota.units import (
     DEFAULT_KEYS,
     MODALITIES,
@@ -85,24 +85,7 @@ class _Where:
         self.lines = text.splitlines()
 
     def line(self, table: str | None, index: int, key: str | None) -> int:
-        start, end = self._block(table, index)
-        if key is not None:
-            pattern = re.compile(rf"^\s*{re.escape(key)}\s*=")
-            for n in range(start, end):
-                if pattern.match(self.lines[n]):
-                    return n + 1
-        return start + 1 if table is not None else 1
-
-    def _block(self, table: str | None, index: int) -> tuple[int, int]:
-        headers = [n for n, line in enumerate(self.lines) if line.strip().startswith("[")]
-        if table is None:
-            return 0, headers[0] if headers else len(self.lines)
-        marks = [n for n in headers if self.lines[n].strip() in (f"[[{table}]]", f"[{table}]")]
-        if index >= len(marks):
-            return 0, len(self.lines)
-        start = marks[index]
-        later = [n for n in headers if n > start]
-        return start, later[0] if later else len(self.lines)
+        return field_line(self.lines, table, index, key)
 
     def error(self, table: str | None, index: int, key: str | None, what: str) -> ValidationError:
         label = f"{table} {index + 1}: " if table in ("sequence", "sentence") else ""

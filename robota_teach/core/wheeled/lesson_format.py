@@ -6,13 +6,13 @@ Every error names the file, the line and the field, e.g.
 
 from __future__ import annotations
 
-import re
 import tomllib
 from dataclasses import dataclass, field
 from typing import Any
 
 from robota_teach.core.drama import DEFAULT_PRESET, DramaParams
 from robota_teach.core.errors import ValidationError
+from robota_teach.core.lesson_lines import field_line
 from robota_teach.core.wheeled.vocabulary import (
     VOCABULARIES,
     Vocabulary,
@@ -71,20 +71,7 @@ class _Where:
         return ValidationError(f"{self.filename} line {self._line(table, key)}: {label}{what}")
 
     def _line(self, table: str | None, key: str | None) -> int:
-        start, end = 0, len(self.lines)
-        if table is not None:
-            header = re.compile(rf"^\s*\[{re.escape(table)}\]\s*$")
-            found = [n for n, line in enumerate(self.lines) if header.match(line)]
-            if found:
-                start = found[0]
-                later = [n for n in range(start + 1, end) if self.lines[n].lstrip().startswith("[")]
-                end = later[0] if later else end
-        if key is not None:
-            pattern = re.compile(rf"^\s*\"?{re.escape(key)}\"?\s*=")
-            for n in range(start, end):
-                if pattern.match(self.lines[n]):
-                    return n + 1
-        return start + 1
+        return field_line(self.lines, table, 0, key)
 
 
 def parse_lesson(text: str, filename: str = "lesson.toml") -> Lesson:
