@@ -11,7 +11,7 @@ from typing import Any
 from robota_teach.app.database import open_store
 from robota_teach.console.app import TeachApp
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import ok
 
 Step = str | Callable[[Any], Awaitable[None] | None]
 SIZE = (80, 24)
@@ -82,12 +82,6 @@ def rows(db: Path, session: str) -> list[tuple[int, str, int, str, int]]:
     with EventStore.open(str(db)) as store:
         return [(r.version, r.event_type, r.schema_version, r.payload, r.tick)
                 for r in store.read_raw(session)]
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
 
 
 def verified(db: Path, session: str) -> None:

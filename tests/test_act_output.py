@@ -5,13 +5,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tests.cli_helpers import cli
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
+from tests.cli_helpers import cli, ok
 
 
 def test_a_mould_prints_the_pose_the_changed_features_and_a_blocked_step(db_path: Path) -> None:

@@ -12,7 +12,7 @@ import pytest
 import robota_teach as rt
 from robota_teach.core.errors import NotFoundError, ValidationError
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import ok
 
 
 def payloads(db: Path, session: str) -> list[tuple[str, int, str]]:
@@ -20,11 +20,6 @@ def payloads(db: Path, session: str) -> list[tuple[str, int, str]]:
     with EventStore.open(str(db)) as store:
         return [(e.event_type, e.tick, json.dumps(e.event.to_payload(), sort_keys=True))
                 for e in store.read_stream(session)[1:]]
-
-
-def ok(db: Path, *args: str) -> None:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
 
 
 def test_importing_the_package_loads_nothing_heavy() -> None:

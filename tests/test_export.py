@@ -14,18 +14,12 @@ from robota_teach.core.khepera.competences import PRIMITIVES
 from robota_teach.core.robota.units import unit_names
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli, sha256
+from tests.cli_helpers import cli, ok, sha256
 
 pa = pytest.importorskip("pyarrow", reason="pyarrow missing: pip install '.[export]' (or .[test])")
 pq = pytest.importorskip("pyarrow.parquet", reason="pyarrow missing: pip install '.[export]'")
 
 STEP_TYPES = ("PrimitiveMoulded", "NegativeExampleMarked", "GoalMarked", "CompetenceExecuted")
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
 
 
 @pytest.fixture

@@ -9,14 +9,8 @@ import pytest
 
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli, sha256
+from tests.cli_helpers import cli, ok, sha256
 from tests.png_checks import assert_png_drawing
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
 
 
 def fails(db: Path, *args: str) -> str:

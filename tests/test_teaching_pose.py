@@ -14,15 +14,9 @@ import pytest
 from robota_teach.app.khepera_memory import ADAPTER
 from robota_teach.core.projection import fold
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import cli, ok
 
 POSED = ("PrimitiveMoulded", "NegativeExampleMarked", "GoalMarked", "CompetenceExecuted")
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
 
 
 @pytest.fixture

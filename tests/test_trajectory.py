@@ -17,14 +17,8 @@ from robota_teach.core.trajectory import (
     TrajectoryRecorded,
 )
 from robota_teach.storage.store import EventStore
-from tests.cli_helpers import cli
+from tests.cli_helpers import cli, ok
 from tests.png_checks import assert_png_drawing
-
-
-def ok(db: Path, *args: str) -> str:
-    result = cli(db, *args)
-    assert result.exit_code == 0, result.stderr
-    return result.stdout
 
 
 def stream_of(db: Path, session: str) -> list[StoredEvent]:
