@@ -1,0 +1,109 @@
+"""Benchmark: the learned FindObject against its own teacher's rule, search by search.
+
+Most capped tasks in Tidy Up are FindObject searches that run past their cap. This isolates
+them: the lesson is taught at each teaching seed, then FindObject runs alone (gripper lowered
+and open) in ``--worlds`` random worlds of the lesson's plastic-only room, once as learned and
+once with the scripted teacher's rule (``find_action``) as the controller, from the same start
+and simulator seed. Per teaching seed it prints the median search (primitives until the
+canister sits between the fingers; ``--budget`` if never), the searches longer than the task's
+cap, and the share of the learner's steps where the teacher would have done otherwise.
+
+Run: python3 benchmarks/khepera_search.py [--teach-seeds 0-2] [--worlds 40] [--seed 7]
+     [--lesson tidy-up] [--budget 1500]
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from robota_teach.app import khepera
+from robota_teach.app.khepera_eval import judging, session_task_caps, teaching_hierarchy
+from robota_teach.app.khepera_world import World
+from robota_teach.app.lessons import LESSON_DIR
+from robota_teach.core.khepera.competences import GOAL_LABEL
+from robota_teach.core.khepera.hierarchy import Hierarchy
+from robota_teach.sim.khepera import WorldSpec, random_world
+from robota_teach.sim.khepera.teachers_tidy import find_action
+from robota_teach.storage.store import EventStore
+
+TASK = "FindObject"
+
+
+def seeds(text: str) -> list[int]:
+    """``0-9`` or ``0,3``."""
+    if "-" in text:
+        lo, hi = text.split("-")
+        return list(range(int(lo), int(hi) + 1))
+    return [int(s) for s in text.split(",")]
+
+
+def search(h: Hierarchy | None, spec: WorldSpec, seed: int, budget: int
+           ) -> tuple[int, int]:
+    """Primitives until the canister is between the fingers (``budget`` if never), and the
+    steps where the teacher's rule would have chosen otherwise. ``h`` None: the teacher's rule
+    drives."""
+    world = World(spec, seed)
+    for primitive in ("open_gripper", "lower_arm"):
+        world.step(primitive)
+    differ = 0
+    for step in range(budget):
+        state = [float(v) for v in world.state_vector()]
+        if state[9] > 0.5:  # object_in_gripper
+            return step, differ
+        teacher = find_action(world.sim)
+        action = teacher if h is None else h.choose(TASK, state)
+        if action == GOAL_LABEL:  # the learner thinks it is there: it stays put
+            action = "forward"
+        differ += action != teacher
+        world.step(action)
+    return budget, differ
+
+
+def measure(lesson: Path, teach_seed: int, worlds: int, seed: int, budget: int, folder: Path
+            ) -> str:
+    with EventStore.open(str(folder / f"{teach_seed}.db")) as store:
+        report = khepera.run_lesson(store, lesson, None, teach_seed)
+        info, h = teaching_hierarchy(store, report["session"])
+        cap = session_task_caps(store, report["session"])[TASK]
+        template = judging(info, h, h.top or TASK, "tidy-up", None, False).template
+    learned, taught, differ = [], [], 0
+    for i in range(worlds):
+        rng = np.random.default_rng([seed, i])
+        spec = random_world(template, rng)
+        sim_seed = int(rng.integers(2**31))
+        steps, wrong = search(h, spec, sim_seed, budget)
+        learned.append(steps)
+        differ += wrong
+        taught.append(search(None, spec, sim_seed, budget)[0])
+    return (f"{teach_seed:10d} | {cap:4d} | {statistics.median(learned):7.0f} | "
+            f"{sum(s > cap for s in learned):3d} of {worlds} | "
+            f"{statistics.median(taught):7.0f} | {sum(s > cap for s in taught):3d} of {worlds} | "
+            f"{differ / max(1, sum(learned)):6.1%}")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--teach-seeds", default="0-2")
+    parser.add_argument("--worlds", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=7, help="seed of the random worlds")
+    parser.add_argument("--lesson", default="tidy-up")
+    parser.add_argument("--budget", type=int, default=1500, help="most primitives per search")
+    args = parser.parse_args()
+    lesson = LESSON_DIR / f"khepera-{args.lesson}.toml"
+    print(f"{TASK} alone in {args.worlds} random worlds of {args.lesson} (seed {args.seed}); "
+          "searches in primitives")
+    print("teach seed |  cap | learned | over cap   | teacher | over cap   | steps the "
+          "teacher would do otherwise")
+    with tempfile.TemporaryDirectory() as tmp:
+        for ts in seeds(args.teach_seeds):
+            print(measure(lesson, ts, args.worlds, args.seed, args.budget, Path(tmp)),
+                  flush=True)
+
+
+if __name__ == "__main__":
+    main()
