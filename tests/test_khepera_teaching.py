@@ -280,3 +280,39 @@ def test_a_checkpoint_continues_the_fold_exactly() -> None:
         for event in events[split:]:
             restored.apply(event)
         assert restored.to_state() == rebuild(events).to_state()
+
+
+def test_find_object_episodes_can_start_touching_a_container(store: EventStore,
+                                                             tmp_path: Path) -> None:
+    """``contact_share = 1``: every FindObject episode starts 0.2-1.5 cm from a container's rim,
+    facing it (where a search begins after a delivery)."""
+    tidy = (Path(khepera.__file__).parents[1] / "lessons" / "khepera-tidy-up.toml").read_text()
+    head = tidy[:tidy.index("[[teach]]")].replace('seed = 3', 'seed = 4')
+    lesson = tmp_path / "contact.toml"
+    lesson.write_text(head + '''[[teach]]
+competence = "GripperOpenArmDown"
+level = "sequence"
+actions = ["open_gripper", "lower_arm"]
+
+[[teach]]
+competence = "FindObject"
+level = "task"
+teacher = "find-object"
+episodes = 4
+options = { remove = "copper", scaffolds = 1, near_share = 0.0, contact_share = 1.0, moulds = 5 }
+''')
+    session = khepera.run_lesson(store, lesson, None, None)["session"]
+    events = [s.event for s in store.read_stream(session)]
+    containers = [(c["x"], c["y"]) for c in events[0].settings["world"]["containers"]]
+    starts = [next(m for m in reversed(events[:i]) if isinstance(m, ScaffoldChanged)
+                   and m.change == "robot_moved")
+              for i, e in enumerate(events)
+              if isinstance(e, LearningStarted) and e.label == "FindObject"]
+    assert len(starts) == 4
+    for moved in starts:
+        x, y, heading = moved.details["x"], moved.details["y"], moved.details["heading"]
+        cx, cy = min(containers, key=lambda c: (c[0] - x) ** 2 + (c[1] - y) ** 2)
+        gap = np.hypot(cx - x, cy - y) - sim.body.CONTAINER_RADIUS - sim.body.ROBOT_RADIUS
+        assert 0.2 <= gap <= 1.5 + 1e-6
+        facing = np.arctan2(cy - y, cx - x) - heading
+        assert abs((facing + np.pi) % (2 * np.pi) - np.pi) <= 0.3 + 1e-6

@@ -174,6 +174,31 @@ def face_object(ops: TeachingOps, obj: Any, rng: np.random.Generator) -> bool:
     return False
 
 
+CONTACT_GAP = (0.2, 1.5)  # cm between the rims when the robot starts touching a container
+
+
+def touch_container(ops: TeachingOps, rng: np.random.Generator) -> bool:
+    """Placement: the robot nearly touching a container, facing it (not a scaffold).
+
+    A search ends where a delivery left the robot, against the container; there the IR reads as
+    much as a canister between the fingers does, and a FindObject never shown that place takes
+    it for its goal."""
+    containers = ops.sim.spec.containers
+    if not containers:
+        return False
+    c = containers[int(rng.integers(len(containers)))]
+    for _ in range(100):
+        angle = float(rng.uniform(-math.pi, math.pi))
+        dist = B.CONTAINER_RADIUS + B.ROBOT_RADIUS + float(rng.uniform(*CONTACT_GAP))
+        x, y = c.x + dist * math.cos(angle), c.y + dist * math.sin(angle)
+        if gap_to_things(ops.sim.spec, x, y) >= CONTACT_GAP[0] and \
+                min(x, y, ops.sim.spec.width - x, ops.sim.spec.height - y) > B.ROBOT_RADIUS + 2:
+            heading = math.atan2(c.y - y, c.x - x) + float(rng.uniform(-0.3, 0.3))
+            move_robot(ops, x, y, heading)
+            return True
+    return False
+
+
 def remove_material(ops: TeachingOps, material: str) -> None:
     """Scaffold: take the objects of ``material`` away (they are extraneous to this lesson)."""
     for obj in list(ops.sim.spec.objects):
@@ -194,7 +219,7 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
 
     The episodes are taught in ``scaffolds`` set-ups, each with the canister at one new spot;
     within one, only the robot is put somewhere else between episodes (facing the canister in
-    ``near_share`` of them)."""
+    ``near_share`` of them, touching a container in ``contact_share``)."""
     if opt["remove"]:
         remove_material(ops, str(opt["remove"]))
     current = -1
@@ -207,7 +232,10 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
             current = scaffold_of(episode, episodes, int(opt["scaffolds"]))
             place_object(ops, obj, object_spot(ops.sim, rng), rng)
             obj = floor_object(ops.sim, str(opt["material"]))
-        if not (rng.random() < opt["near_share"] and face_object(ops, obj, rng)):
+        start = rng.random()
+        if not (start < opt["near_share"] and face_object(ops, obj, rng)) and not (
+                opt["near_share"] <= start < opt["near_share"] + opt["contact_share"]
+                and touch_container(ops, rng)):
             move_robot(ops, *random_pose(ops.sim, rng, 2.0))
         ensure_ready(ops, str(opt["ready"]))
         ops.start(level, label)
