@@ -177,12 +177,25 @@ def face_object(ops: TeachingOps, obj: Any, rng: np.random.Generator) -> bool:
 CONTACT_GAP = (0.2, 1.5)  # cm between the rims when the robot starts touching a container
 
 
+def place_for_search(ops: TeachingOps, obj: Any, opt: dict[str, Any],
+                     rng: np.random.Generator) -> None:
+    """Placement for one FindObject episode: facing the canister (``near_share`` of them),
+    touching a container (``contact_share``), else anywhere free."""
+    draw = rng.random()
+    if draw < opt["near_share"] and face_object(ops, obj, rng):
+        return
+    if opt["near_share"] <= draw < opt["near_share"] + opt["contact_share"] and \
+            touch_container(ops, rng):
+        return
+    move_robot(ops, *random_pose(ops.sim, rng, 2.0))
+
+
 def touch_container(ops: TeachingOps, rng: np.random.Generator) -> bool:
     """Placement: the robot nearly touching a container, facing it (not a scaffold).
 
-    A search ends where a delivery left the robot, against the container; there the IR reads as
-    much as a canister between the fingers does, and a FindObject never shown that place takes
-    it for its goal."""
+    A search begins where a delivery left the robot, against the container. There the IR reads
+    as much as a canister between the fingers does, and a FindObject never shown that place
+    may take it for its goal."""
     containers = ops.sim.spec.containers
     if not containers:
         return False
@@ -232,11 +245,7 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
             current = scaffold_of(episode, episodes, int(opt["scaffolds"]))
             place_object(ops, obj, object_spot(ops.sim, rng), rng)
             obj = floor_object(ops.sim, str(opt["material"]))
-        start = rng.random()
-        if not (start < opt["near_share"] and face_object(ops, obj, rng)) and not (
-                opt["near_share"] <= start < opt["near_share"] + opt["contact_share"]
-                and touch_container(ops, rng)):
-            move_robot(ops, *random_pose(ops.sim, rng, 2.0))
+        place_for_search(ops, obj, opt, rng)
         ensure_ready(ops, str(opt["ready"]))
         ops.start(level, label)
         for _ in range(int(opt["moulds"])):
