@@ -20,6 +20,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from khepera_seeds import seeds  # this folder's seed-table benchmark
 
 from robota_teach.app import khepera
 from robota_teach.app.khepera_eval import judging, session_task_caps, teaching_hierarchy
@@ -32,14 +33,6 @@ from robota_teach.sim.khepera.teachers_tidy import find_action
 from robota_teach.storage.store import EventStore
 
 TASK = "FindObject"
-
-
-def seeds(text: str) -> list[int]:
-    """``0-9`` or ``0,3``."""
-    if "-" in text:
-        lo, hi = text.split("-")
-        return list(range(int(lo), int(hi) + 1))
-    return [int(s) for s in text.split(",")]
 
 
 def search(h: Hierarchy | None, spec: WorldSpec, seed: int, budget: int

@@ -27,7 +27,7 @@ from robota_teach.core.retraction import BOOKKEEPING
 from robota_teach.sim.khepera import STATE_FEATURES
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
-from tests.episodes_helpers import listed, sound
+from tests.episodes_helpers import listed, sound, undo_past_the_start_is_refused
 
 Command = Callable[[EventStore, str], object]
 
@@ -196,12 +196,7 @@ def test_undo_walks_back_acts_and_redo_brings_them_back(live_store, db_path) -> 
     for _ in range(len(commands) - 4):
         assert cli(db_path, "undo", "k").exit_code == 0
     assert memory(live_store, "k") == memory(live_store, "nothing")
-    before = sha256(db_path)
-    refused = cli(db_path, "undo", "k")
-    assert refused.exit_code == 1
-    assert refused.stderr == ("Error: nothing to undo: no act of session 'k' counts any more "
-                              "(it is back at its start)\n")
-    assert sha256(db_path) == before
+    undo_past_the_start_is_refused(db_path, "k")
     for _ in range(len(commands)):
         assert cli(db_path, "redo", "k").exit_code == 0
     assert memory(live_store, "k") == whole

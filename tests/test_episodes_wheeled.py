@@ -17,7 +17,7 @@ from robota_teach.app import wheeled
 from robota_teach.app.drama_memory import network_at
 from robota_teach.storage.store import EventStore
 from tests.cli_helpers import cli, sha256
-from tests.episodes_helpers import sound
+from tests.episodes_helpers import sound, undo_past_the_start_is_refused
 
 Act = Callable[[EventStore, str], object]
 ACTS: list[Act] = [
@@ -56,12 +56,7 @@ def test_undo_walks_back_acts_and_equals_teaching_without_them(live_store, db_pa
     for _ in range(2):
         assert cli(db_path, "undo", "w").exit_code == 0
     assert matrices(live_store, "w") == matrices(live_store, "nothing")
-    before = sha256(db_path)
-    refused = cli(db_path, "undo", "w")
-    assert refused.exit_code == 1
-    assert refused.stderr == ("Error: nothing to undo: no act of session 'w' counts any more "
-                              "(it is back at its start)\n")
-    assert sha256(db_path) == before
+    undo_past_the_start_is_refused(db_path, "w")
     redone = [cli(db_path, "redo", "w").stdout for _ in range(4)]
     assert redone == [f"Redone in w: {act}.\n"
                       for act in ("radio box", "drive move", "wait 30", "radio lamp")]

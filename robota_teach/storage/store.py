@@ -30,6 +30,7 @@ from robota_teach.core.wording import unknown
 from robota_teach.storage import schema
 from robota_teach.storage.database import describe, open_engine, write_transaction
 from robota_teach.storage.reading import (
+    FETCH_BATCH,
     EventFilter,
     SessionInfo,
     events_sql,
@@ -328,7 +329,7 @@ class EventStore:
         with self.engine.connect() as conn:
             sql, params = events_sql(where, limit, _mark(conn))
             result = conn.exec_driver_sql(sql, tuple(params))
-            while rows := result.fetchmany(2000):
+            while rows := result.fetchmany(FETCH_BATCH):
                 yield from stored_events(iter(rows))
 
     def iter_raw(self) -> Iterator[tuple[int, str, int, str, int, str]]:
@@ -339,7 +340,7 @@ class EventStore:
                        cols.schema_version, cols.payload).order_by(cols.position)
         with self.engine.connect() as conn:
             result = conn.execute(query)
-            while rows := result.fetchmany(2000):
+            while rows := result.fetchmany(FETCH_BATCH):
                 yield from (tuple(row) for row in rows)
 
     def iter_stream_raw(self, stream: str) -> Iterator[tuple[int, int, str, int, str, int, str]]:
@@ -347,11 +348,12 @@ class EventStore:
         sessions never hold them all): (position, version, type, schema version, payload,
         tick, recorded_at)."""
         columns = "position, version, event_type, schema_version, payload, tick, recorded_at"
-        for rows in self._stream_chunks(columns, stream, (), 2000):
+        for rows in self._stream_chunks(columns, stream, (), FETCH_BATCH):
             yield from rows
 
     def iter_stream_chunks(self, stream: str, *, skip_types: Sequence[str] = (),
-                           size: int = 2000) -> Iterator[list[tuple[int, int, str, int, str, int]]]:
+                           size: int = FETCH_BATCH
+                           ) -> Iterator[list[tuple[int, int, str, int, str, int]]]:
         """The stream's rows undecoded, in version order, as lists of up to ``size``, leaving
         out the event types ``skip_types``: (position, version, type, schema version, payload,
         tick). For readers that go through every row of a long stream."""
