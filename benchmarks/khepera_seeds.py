@@ -4,7 +4,9 @@ For every lesson and teaching seed the lesson is taught into a fresh SQLite data
 evaluated with ``--trials`` trials at every evaluation seed (the lesson's own criterion; for
 the copper extension also Tidy Up alone, with the ``tidy-up`` criterion). Prints one table per
 lesson (rows: teaching seeds, columns: evaluation seeds, cells: success rate) with the minimum
-and the threshold it must meet, then the teaching budget in the paper's terms.
+and the threshold it must meet, the pooled rate of all cells with its 95 % interval and the
+number of cells expected below the threshold by sampling alone at that rate, then the teaching
+budget in the paper's terms.
 
 Run: python3 benchmarks/khepera_seeds.py [--teach-seeds 0-9] [--eval-seeds 100-102]
      [--trials 50] [--jobs 2] [--lessons tidy-up,tidy-up-copper] [--continuous]
@@ -14,6 +16,7 @@ It is CPU-heavy (the full table took 36 minutes with --jobs 2 on 2 shared cores)
 from __future__ import annotations
 
 import argparse
+import math
 import statistics
 import tempfile
 import time
@@ -21,6 +24,7 @@ from pathlib import Path
 
 from robota_teach.app import khepera
 from robota_teach.app.lessons import LESSON_DIR
+from robota_teach.core.stats import chance_below, wilson_interval
 from robota_teach.storage.store import EventStore
 
 THRESHOLDS = {"scared-of-light": 0.90, "scared-of-light-flat": 0.90, "tidy-up": 0.85,
@@ -80,7 +84,24 @@ def table(name: str, rows: dict[int, dict[int, dict[str, object]]], eval_seeds: 
     below = sum(r < need for r in rates)
     lines.append(f"min {min(rates):.0%}, median {statistics.median(rates):.0%}, "
                  f"{below} of {len(rates)} cells below {need:.0%}")
+    lines.append(pooled_line(list(rows.values()), eval_seeds, need))
     return lines
+
+
+def pooled_line(rows: list[dict[int, dict[str, object]]], eval_seeds: list[int],
+                need: float) -> str:
+    """All cells pooled, with the 95 % interval, and how many cells would miss ``need`` by
+    chance alone if every cell had the pooled rate (binomial sampling of its trials)."""
+    cells = [r[s] for r in rows for s in eval_seeds]
+    successes = sum(int(c["successes"]) for c in cells)  # type: ignore[call-overload]
+    trials = sum(int(c["trials"]) for c in cells)  # type: ignore[call-overload]
+    per_cell = int(cells[0]["trials"])  # type: ignore[call-overload]
+    rate = successes / trials
+    low, high = wilson_interval(successes, trials)
+    miss = chance_below(rate, per_cell, math.ceil(need * per_cell - 1e-9))
+    return (f"pooled {rate:.1%} ({successes}/{trials}, 95% interval {low:.1%}-{high:.1%}); "
+            f"at that rate a {per_cell}-trial cell falls below {need:.0%} by chance with "
+            f"probability {miss:.1%}: {miss * len(cells):.1f} of {len(cells)} cells expected")
 
 
 def main() -> None:

@@ -189,3 +189,18 @@ def test_a_lesson_goes_into_a_session_once(tmp_path: Path, store: EventStore) ->
                                               r"\(taught with seed 1\)"):
         khepera.run_lesson(store, path, "other", 5)
     assert store.event_counts()["mine"] == before["mine"]
+
+
+def test_evaluate_reports_the_success_rates_95_percent_interval(hand_taught: Path) -> None:
+    cramped = str(hand_taught.parent / "cramped.toml")
+    bad = evaluated(hand_taught, "bad", "--world", cramped)  # 5 of 20
+    interval = bad["success_interval"]
+    assert interval["level"] == 0.95
+    assert interval["low"] == pytest.approx(0.1119, abs=5e-5)  # Wilson, 5 of 20
+    assert interval["high"] == pytest.approx(0.4687, abs=5e-5)
+    good = evaluated(hand_taught, "good", "--world", cramped)  # 20 of 20
+    assert good["success_interval"]["high"] == 1.0 and good["success_interval"]["low"] < 0.9
+    shown = cli(hand_taught, "evaluate", "bad", "Avoid", "--trials", "20", "--seed", "3",
+                "--world", cramped)
+    assert shown.exit_code == 0, shown.stderr
+    assert "0.112-0.469 (95%, Wilson)" in shown.stdout

@@ -24,6 +24,7 @@ from robota_teach.core.khepera.ground_truth import GroundTruth, GroundTruthStep
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
 from robota_teach.core.khepera.selection import TASK_STEP_CAP, Executor, Trace
+from robota_teach.core.stats import wilson_interval
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import Pose, WorldSpec, random_world
 
@@ -296,6 +297,7 @@ def summarise(plan: EvaluationPlan, results: list[TrialResult]) -> dict[str, Any
         "trials": trials,
         "successes": successes,
         "success_rate": successes / trials,
+        "success_interval": interval_dict(successes, trials),
         "collisions": sum(r.collisions for r in results),
         "trials_with_collisions": sum(r.collisions > 0 for r in results),
         "blocked_steps": sum(r.blocked_steps for r in results),
@@ -308,6 +310,12 @@ def summarise(plan: EvaluationPlan, results: list[TrialResult]) -> dict[str, Any
         "seed": plan.seed,
         "failures": [{"trial": r.index, "reason": r.reason} for r in results if not r.success],
     }
+
+
+def interval_dict(successes: int, trials: int) -> dict[str, float]:
+    """The success rate's 95 % Wilson interval: what else the same trials would allow."""
+    low, high = wilson_interval(successes, trials)
+    return {"level": 0.95, "low": low, "high": high}
 
 
 def with_plastic_only(template: WorldSpec) -> WorldSpec:

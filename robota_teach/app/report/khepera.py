@@ -104,8 +104,13 @@ def evaluation_section(store: EventStore, info: SessionInfo, evaluation: dict[st
     keys = ("competence", "criterion", "trials", "successes", "success_rate", "collisions",
             "trials_with_collisions", "blocked_steps", "capped_tasks", "stalled", "steps",
             "seed")
-    section = Section("Evaluation").table(("measure", "value"),
-                                          [(k, evaluation[k]) for k in keys if k in evaluation])
+    rows = [(k, evaluation[k]) for k in keys if k in evaluation]
+    interval = evaluation.get("success_interval")
+    if interval:
+        rows.insert(next(i for i, (k, _) in enumerate(rows) if k == "success_rate") + 1,
+                    ("success_interval", f"{interval['low']:.3f}-{interval['high']:.3f} "
+                                         f"({interval['level']:.0%}, Wilson)"))
+    section = Section("Evaluation").table(("measure", "value"), rows)
     run = latest_run(store, info, evaluation.get("run_session"))
     if run is None:
         return section.text("No recorded run to draw: `robota-teach run` records one.")
