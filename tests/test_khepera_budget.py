@@ -94,3 +94,16 @@ def test_a_task_may_run_twice_as_long_as_its_longest_goal_episode() -> None:
     assert budget["Find"].longest_goal_episode == 201  # the goal-less 500 do not count
     assert task_caps(budget, 150) == {"Find": CAP_FACTOR * 201}
     assert task_caps(teaching_budget(episode("Short", 3)), 150) == {"Short": 150}
+
+
+def test_continuous_moulds_count_for_the_cap_by_their_time() -> None:
+    """A continuous primitive lasts a third of a discrete one: a task moulded continuously gets
+    the cap of the discrete task that takes the robot as long (evaluation scales it back)."""
+    continuous = [LearningStarted("task", "Find"),
+                  *[PrimitiveMoulded("forward", True, STATE, ("forward",))] * 300,
+                  CompetenceExecuted("Find", True, STATE, ("forward",) * 100),
+                  GoalMarked(STATE), LearningStopped("Find")]
+    budget = teaching_budget(continuous)
+    assert budget["Find"].longest_goal_episode == 134  # ceil(400 / 3)
+    assert budget["Find"].moulds == 300
+    assert task_caps(budget, 150) == {"Find": CAP_FACTOR * 134}

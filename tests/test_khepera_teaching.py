@@ -282,14 +282,13 @@ def test_a_checkpoint_continues_the_fold_exactly() -> None:
         assert restored.to_state() == rebuild(events).to_state()
 
 
-def test_find_object_episodes_can_start_touching_a_container(store: EventStore,
-                                                             tmp_path: Path) -> None:
-    """``contact_share = 1``: every FindObject episode starts 0.2-1.5 cm from a container's rim,
-    facing it (where a search begins after a delivery)."""
+def find_object_lesson(folder: Path, options: str) -> Path:
+    """The tidy-up room teaching only GripperOpenArmDown and 4 FindObject episodes with
+    ``options`` (besides copper removed and one scaffold)."""
     tidy = (Path(khepera.__file__).parents[1] / "lessons" / "khepera-tidy-up.toml").read_text()
     head = tidy[:tidy.index("[[teach]]")].replace('seed = 3', 'seed = 4')
-    lesson = tmp_path / "contact.toml"
-    lesson.write_text(head + '''[[teach]]
+    lesson = folder / "find.toml"
+    lesson.write_text(head + f'''[[teach]]
 competence = "GripperOpenArmDown"
 level = "sequence"
 actions = ["open_gripper", "lower_arm"]
@@ -299,8 +298,16 @@ competence = "FindObject"
 level = "task"
 teacher = "find-object"
 episodes = 4
-options = { remove = "copper", scaffolds = 1, near_share = 0.0, contact_share = 1.0, moulds = 5 }
+options = {{ remove = "copper", scaffolds = 1, {options} }}
 ''')
+    return lesson
+
+
+def test_find_object_episodes_can_start_touching_a_container(store: EventStore,
+                                                             tmp_path: Path) -> None:
+    """``contact_share = 1``: every FindObject episode starts 0.2-1.5 cm from a container's rim,
+    facing it (where a search begins after a delivery)."""
+    lesson = find_object_lesson(tmp_path, "near_share = 0.0, contact_share = 1.0, moulds = 5")
     session = khepera.run_lesson(store, lesson, None, None)["session"]
     events = [s.event for s in store.read_stream(session)]
     containers = [(c["x"], c["y"]) for c in events[0].settings["world"]["containers"]]
@@ -316,3 +323,24 @@ options = { remove = "copper", scaffolds = 1, near_share = 0.0, contact_share = 
         assert 0.2 <= gap <= 1.5 + 1e-6
         facing = np.arctan2(cy - y, cx - x) - heading
         assert abs((facing + np.pi) % (2 * np.pi) - np.pi) <= 0.3 + 1e-6
+
+
+def test_find_object_can_mould_continuous_steps(store: EventStore, tmp_path: Path) -> None:
+    """``continuous = true``: every FindObject mould is a continuous step (for a task that will
+    run continuously); the default moulds discrete ones."""
+    def moulds(options: str, name: str) -> list[PrimitiveMoulded]:
+        lesson = find_object_lesson(tmp_path, options)
+        session = khepera.run_lesson(store, lesson, name, None)["session"]
+        label = None
+        found = []
+        for e in (s.event for s in store.read_stream(session)):
+            if isinstance(e, LearningStarted):
+                label = e.label
+            elif isinstance(e, PrimitiveMoulded) and label == "FindObject":
+                found.append(e)
+        return found
+
+    continuous = moulds("near_share = 0.0, moulds = 20, continuous = true", "continuous")
+    discrete = moulds("near_share = 0.0, moulds = 20", "discrete")
+    assert continuous and all(m.continuous for m in continuous)
+    assert discrete and not any(m.continuous for m in discrete)

@@ -23,14 +23,15 @@ from robota_teach.core.khepera.events import RunFinished
 from robota_teach.core.khepera.ground_truth import GroundTruth, GroundTruthStep
 from robota_teach.core.khepera.hierarchy import Hierarchy
 from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
-from robota_teach.core.khepera.selection import TASK_STEP_CAP, Executor, Trace
+from robota_teach.core.khepera.selection import (
+    CONTINUOUS_STEP_FACTOR,
+    TASK_STEP_CAP,
+    Executor,
+    Trace,
+)
 from robota_teach.core.stats import wilson_interval
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import Pose, WorldSpec, random_world
-
-CONTINUOUS_STEP_FACTOR = 3
-"""A discrete move or turn lasts 3 ticks, a continuous primitive 1: in continuous mode the
-default step budget and the task step cap are 3 times larger, giving the robot the same time."""
 
 TrialProgress = Callable[[int, int], None]
 

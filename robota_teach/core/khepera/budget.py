@@ -18,6 +18,7 @@ Pure: give it the session's events (retracted ones left out) in order.
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -32,6 +33,7 @@ from robota_teach.core.khepera.events import (
     PrimitiveMoulded,
     ScaffoldChanged,
 )
+from robota_teach.core.khepera.selection import CONTINUOUS_STEP_FACTOR
 
 _KEYED = {"object_placed": ("object", "id"), "object_removed": ("object", "id"),
           "container_placed": ("container", "name"), "container_removed": ("container", "name"),
@@ -46,7 +48,8 @@ class CompetenceBudget:
     episodes: int = 0
     moulds: int = 0
     placements: int = 0
-    longest_goal_episode: int = 0  # primitives run in the longest episode that reached a goal
+    longest_goal_episode: int = 0  # discrete primitives (or their time) of the longest
+    # episode that reached a goal
     per_scaffold: dict[str, int] = field(default_factory=dict)  # scaffold key -> episodes
 
     @property
@@ -72,7 +75,7 @@ class _Counter:
         self.active: str | None = None
         self.episode_setups: list[str] = []
         self.placements = 0
-        self.ran = 0
+        self.ran = 0.0  # in discrete primitives: a continuous one lasts a third of one
         self.reached_goal = False
 
     def key(self) -> str:
@@ -88,10 +91,10 @@ class _Counter:
             self.placements = 0
             self.active = ev.label
             self.episode_setups = [self.key()]
-            self.ran, self.reached_goal = 0, False
+            self.ran, self.reached_goal = 0.0, False
         elif isinstance(ev, PrimitiveMoulded | NegativeExampleMarked | CompetenceExecuted) \
                 and self.active:
-            self.ran += len(ev.executed)
+            self.ran += len(ev.executed) / (CONTINUOUS_STEP_FACTOR if ev.continuous else 1)
             if not isinstance(ev, CompetenceExecuted):
                 self.budgets[self.active].moulds += 1
         elif isinstance(ev, GoalMarked):
@@ -101,7 +104,8 @@ class _Counter:
             scaffold = " then ".join(dict.fromkeys(self.episode_setups))
             budget.per_scaffold[scaffold] = budget.per_scaffold.get(scaffold, 0) + 1
             if self.reached_goal:
-                budget.longest_goal_episode = max(budget.longest_goal_episode, self.ran)
+                budget.longest_goal_episode = max(budget.longest_goal_episode,
+                                                  math.ceil(self.ran))
             self.active = None
 
     def _scaffold(self, ev: ScaffoldChanged) -> None:

@@ -24,6 +24,10 @@ from robota_teach.core.wording import unknown
 TASK_STEP_CAP = 150
 """Most primitives one task invocation may run before it is stopped and reported as capped."""
 
+CONTINUOUS_STEP_FACTOR = 3
+"""A discrete move or turn lasts 3 ticks, a continuous primitive 1: in continuous mode the
+default step budget and the task step cap are 3 times larger, giving the robot the same time."""
+
 STALL_LIMIT = 50
 """Most consecutive selections without a primitive before a run is declared stalled."""
 

@@ -152,11 +152,12 @@ def learner_choice(ops: TeachingOps, label: str) -> str | None:
     return str(ops.hierarchy.choose(label, [float(v) for v in ops.sim.state_vector()]))
 
 
-def act(ops: TeachingOps, label: str, action: str, practice: bool) -> None:
+def act(ops: TeachingOps, label: str, action: str, practice: bool,
+        continuous: bool = False) -> None:
     """Mould ``action``, or in practice mode let the robot do it itself when it would anyway."""
     if practice and learner_choice(ops, label) == action:
-        ops.execute(action)
+        ops.execute(action, continuous)
     else:
-        ops.mould(action)
+        ops.mould(action, continuous)
 
 

@@ -232,7 +232,8 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
 
     The episodes are taught in ``scaffolds`` set-ups, each with the canister at one new spot;
     within one, only the robot is put somewhere else between episodes (facing the canister in
-    ``near_share`` of them, touching a container in ``contact_share``)."""
+    ``near_share`` of them, touching a container in ``contact_share``). ``continuous`` moulds
+    continuous steps, as continuous execution will run them."""
     if opt["remove"]:
         remove_material(ops, str(opt["remove"]))
     current = -1
@@ -252,7 +253,7 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
             if gripper_state(ops.sim.state_vector())[2]:
                 ops.goal()
                 break
-            act(ops, label, find_action(ops.sim), practice)
+            act(ops, label, find_action(ops.sim), practice, bool(opt["continuous"]))
         ops.stop()
 
 
