@@ -93,6 +93,7 @@ def test_every_page_has_its_sections_and_figures(report: Path) -> None:
     light = (report / "light.html").read_text(encoding="utf-8")
     assert "Saunders, Nehaniv &amp; Dautenhahn (2006)" in light and "Figure 4" in light
     assert re.search(r"\d/2 trials \(scared-of-light\)", light)
+    assert re.search(r"success_interval</td><td>0\.\d{3}-[01]\.\d{3} \(95%, Wilson\)", light)
     seq = (report / "seq.html").read_text(encoding="utf-8")
     assert "Billard (1999)" in seq and "8 of 8 items retrieved" in seq
     hand = (report / "hand.html").read_text(encoding="utf-8")

@@ -285,11 +285,12 @@ def evaluate(
 
 def readable_evaluation(result: dict[str, Any]) -> dict[str, Any]:
     """An evaluation for people: the criteria list left to --help, failures summarised."""
+    from robota_teach.core.stats import interval_text
+
     out = {k: v for k, v in result.items() if k not in ("criteria", "failures")}
     interval = result.get("success_interval")
     if interval:
-        out["success_interval"] = (f"{interval['low']:.3f}-{interval['high']:.3f} "
-                                   f"({interval['level']:.0%}, Wilson)")
+        out["success_interval"] = interval_text(interval)
     failures = result.get("failures", [])
     if failures:
         first = "; ".join(f"trial {f['trial']}: {f['reason']}" for f in failures[:3])

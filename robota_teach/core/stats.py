@@ -38,3 +38,8 @@ def chance_below(rate: float, trials: int, needed: int) -> float:
         raise ValueError("rate must lie between 0 and 1")
     return sum(math.comb(trials, k) * rate ** k * (1 - rate) ** (trials - k)
                for k in range(max(0, min(needed, trials + 1))))
+
+
+def interval_text(interval: dict[str, float]) -> str:
+    """An evaluation's ``success_interval`` for people: ``0.738-0.930 (95%, Wilson)``."""
+    return f"{interval['low']:.3f}-{interval['high']:.3f} ({interval['level']:.0%}, Wilson)"

@@ -9,6 +9,7 @@ from robota_teach.app.database import projections_of
 from robota_teach.app.report.page import Section
 from robota_teach.app.report.paper import PaperFacts
 from robota_teach.core.khepera.hierarchy import Hierarchy
+from robota_teach.core.stats import interval_text
 from robota_teach.storage.store import EventStore, SessionInfo
 
 
@@ -108,8 +109,7 @@ def evaluation_section(store: EventStore, info: SessionInfo, evaluation: dict[st
     interval = evaluation.get("success_interval")
     if interval:
         rows.insert(next(i for i, (k, _) in enumerate(rows) if k == "success_rate") + 1,
-                    ("success_interval", f"{interval['low']:.3f}-{interval['high']:.3f} "
-                                         f"({interval['level']:.0%}, Wilson)"))
+                    ("success_interval", interval_text(interval)))
     section = Section("Evaluation").table(("measure", "value"), rows)
     run = latest_run(store, info, evaluation.get("run_session"))
     if run is None:

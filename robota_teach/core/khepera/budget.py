@@ -18,7 +18,6 @@ Pure: give it the session's events (retracted ones left out) in order.
 from __future__ import annotations
 
 import json
-import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
@@ -75,7 +74,7 @@ class _Counter:
         self.active: str | None = None
         self.episode_setups: list[str] = []
         self.placements = 0
-        self.ran = 0.0  # in discrete primitives: a continuous one lasts a third of one
+        self.ran = 0  # in thirds of a discrete primitive: a continuous one lasts one third
         self.reached_goal = False
 
     def key(self) -> str:
@@ -91,10 +90,10 @@ class _Counter:
             self.placements = 0
             self.active = ev.label
             self.episode_setups = [self.key()]
-            self.ran, self.reached_goal = 0.0, False
+            self.ran, self.reached_goal = 0, False
         elif isinstance(ev, PrimitiveMoulded | NegativeExampleMarked | CompetenceExecuted) \
                 and self.active:
-            self.ran += len(ev.executed) / (CONTINUOUS_STEP_FACTOR if ev.continuous else 1)
+            self.ran += len(ev.executed) * (1 if ev.continuous else CONTINUOUS_STEP_FACTOR)
             if not isinstance(ev, CompetenceExecuted):
                 self.budgets[self.active].moulds += 1
         elif isinstance(ev, GoalMarked):
@@ -105,7 +104,7 @@ class _Counter:
             budget.per_scaffold[scaffold] = budget.per_scaffold.get(scaffold, 0) + 1
             if self.reached_goal:
                 budget.longest_goal_episode = max(budget.longest_goal_episode,
-                                                  math.ceil(self.ran))
+                                                  -(-self.ran // CONTINUOUS_STEP_FACTOR))
             self.active = None
 
     def _scaffold(self, ev: ScaffoldChanged) -> None:
