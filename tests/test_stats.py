@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from robota_teach.core.stats import chance_below, wilson_interval
+from robota_teach.core.stats import chance_below, success_interval, wilson_interval
 
 
 @pytest.mark.parametrize(("successes", "trials", "low", "high"), [
@@ -53,3 +53,8 @@ def test_chance_below_is_the_binomial_lower_tail():
 def test_chance_below_refuses_a_rate_outside_0_1():
     with pytest.raises(ValueError):
         chance_below(1.2, 50, 40)
+
+
+def test_success_interval_is_the_wilson_interval_with_its_level():
+    low, high = wilson_interval(43, 50)
+    assert success_interval(43, 50) == {"level": 0.95, "low": low, "high": high}

@@ -29,7 +29,7 @@ from robota_teach.core.khepera.selection import (
     Executor,
     Trace,
 )
-from robota_teach.core.stats import wilson_interval
+from robota_teach.core.stats import success_interval
 from robota_teach.core.trajectory import Trajectory
 from robota_teach.sim.khepera import Pose, WorldSpec, random_world
 
@@ -298,7 +298,7 @@ def summarise(plan: EvaluationPlan, results: list[TrialResult]) -> dict[str, Any
         "trials": trials,
         "successes": successes,
         "success_rate": successes / trials,
-        "success_interval": interval_dict(successes, trials),
+        "success_interval": success_interval(successes, trials),
         "collisions": sum(r.collisions for r in results),
         "trials_with_collisions": sum(r.collisions > 0 for r in results),
         "blocked_steps": sum(r.blocked_steps for r in results),
@@ -311,12 +311,6 @@ def summarise(plan: EvaluationPlan, results: list[TrialResult]) -> dict[str, Any
         "seed": plan.seed,
         "failures": [{"trial": r.index, "reason": r.reason} for r in results if not r.success],
     }
-
-
-def interval_dict(successes: int, trials: int) -> dict[str, float]:
-    """The success rate's 95 % Wilson interval: what else the same trials would allow."""
-    low, high = wilson_interval(successes, trials)
-    return {"level": 0.95, "low": low, "high": high}
 
 
 def with_plastic_only(template: WorldSpec) -> WorldSpec:

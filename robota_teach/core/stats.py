@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import math
 
+LEVEL = 0.95
+"""The confidence of the intervals reported."""
 Z_95 = 1.959963984540054
 """The standard normal quantile of a two-sided 95 % interval."""
 
@@ -29,6 +31,12 @@ def wilson_interval(successes: int, trials: int, z: float = Z_95) -> tuple[float
     low = 0.0 if successes == 0 else centre - half  # exact at the ends, where the
     high = 1.0 if successes == trials else centre + half  # float sum misses by an ulp
     return low, high
+
+
+def success_interval(successes: int, trials: int) -> dict[str, float]:
+    """A success rate's 95 % Wilson interval as an evaluation reports it."""
+    low, high = wilson_interval(successes, trials)
+    return {"level": LEVEL, "low": low, "high": high}
 
 
 def chance_below(rate: float, trials: int, needed: int) -> float:

@@ -47,8 +47,7 @@ class CompetenceBudget:
     episodes: int = 0
     moulds: int = 0
     placements: int = 0
-    longest_goal_episode: int = 0  # discrete primitives (or their time) of the longest
-    # episode that reached a goal
+    longest_goal_episode: int = 0  # the longest goal-reaching episode, in discrete primitives
     per_scaffold: dict[str, int] = field(default_factory=dict)  # scaffold key -> episodes
 
     @property
