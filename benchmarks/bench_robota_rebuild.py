@@ -20,11 +20,13 @@ import dataclasses
 import statistics
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 import robota_teach.core.all_events  # noqa: F401
+from robota_teach.core.events import StoredEvent
 from robota_teach.core.robota import fold
 from robota_teach.core.robota.events import SensorChanged, TicksWaited
 from robota_teach.core.robota.lesson_format import parse_lesson
@@ -50,7 +52,7 @@ def build_session() -> RobotaWorld:
     return world
 
 
-def timed(fn, repeat: int = 3) -> float:  # type: ignore[no-untyped-def]
+def timed(fn: Callable[[], object], repeat: int = 3) -> float:
     runs = []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -59,9 +61,11 @@ def timed(fn, repeat: int = 3) -> float:  # type: ignore[no-untyped-def]
     return statistics.median(runs)
 
 
-def tick_by_tick(stream: list, until: int) -> None:  # type: ignore[type-arg]
+def tick_by_tick(stream: list[StoredEvent], until: int) -> None:
     """The fold without the idle path: every tick is a ``Drama.tick`` call."""
-    state = fold.start(stream[0].event.settings)
+    started = stream[0].event
+    assert isinstance(started, SessionStarted), "a session's stream starts with SessionStarted"
+    state = fold.start(started.settings)
     net = state.net
     inputs: dict[int, list[str]] = {}
     for s in stream:

@@ -33,7 +33,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         store = open_store(str(Path(tmp) / "bench.db"))
         khepera.run_lesson(store, find_lesson("scared-of-light").path, "s", None)
-        plain, kept = [], []
+        plain: list[float] = []
+        kept: list[float] = []
         for _ in range(args.repeat):
             for keep, times in ((False, plain), (True, kept)):
                 start = time.perf_counter()
@@ -44,7 +45,8 @@ def main() -> None:
               f"(medians of {args.repeat}); ratio {b / a:.3f} (goal <= 1.20)")
         run = next(s.name for s in store.list_sessions(kind="run"))
         trajectory = Trajectory.from_events(store.read_stream(run))
-        chunked, per_step = [], []
+        chunked: list[float] = []
+        per_step: list[float] = []
         for n in range(args.repeat):
             for layout, times in (("chunks", chunked), ("steps", per_step)):
                 events = trajectory.events() if layout == "chunks" else [

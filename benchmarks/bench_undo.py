@@ -63,14 +63,16 @@ class Counted:
 
     def __init__(self) -> None:
         self.count = 0
-        cls = type(adapter_for("khepera"))
+        adapter = adapter_for("khepera")
+        assert adapter is not None, "the khepera robot has a memory fold"
+        cls = type(adapter)
         original = cls.apply
 
         def apply(adapter: Any, state: Any, stored: Any) -> Any:
             self.count += 1
             return original(adapter, state, stored)
 
-        cls.apply = apply  # type: ignore[method-assign]
+        setattr(cls, "apply", apply)  # noqa: B010 (patching a class method: mypy rejects the assignment)
 
 
 def main() -> None:

@@ -21,6 +21,7 @@ import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 from robota_teach.app import khepera
 from robota_teach.app.lessons import LESSON_DIR
@@ -116,7 +117,7 @@ def main() -> None:
     args = parser.parse_args()
     teach_seeds, eval_seeds = seeds(args.teach_seeds), seeds(args.eval_seeds)
     results: dict[str, dict[int, dict[int, dict[str, object]]]] = {}
-    budgets: dict[str, dict[int, dict[str, object]]] = {}
+    budgets: dict[str, dict[int, dict[str, Any]]] = {}
     start = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         for lesson in args.lessons.split(","):

@@ -20,6 +20,7 @@ import math
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -64,7 +65,7 @@ def measure(name: str, seed: int, noise: float, preset: str | None = None,
     return "| " + " | ".join(cells) + " |"
 
 
-def _places(world, net) -> str:  # type: ignore[no-untyped-def]
+def _places(world: Any, net: Any) -> str:
     arena = world.arena
     places = evaluate_places(net, world.vocabulary, network.place_code(world.started.settings),
                              (arena.learner.x, arena.learner.y), arena.landmark_places())
@@ -73,7 +74,7 @@ def _places(world, net) -> str:  # type: ignore[no-untyped-def]
     return f"{places['mean_error_cm']} / {places['mean_centre_error_cm']} ({each})"
 
 
-def _travel(world, net) -> str:  # type: ignore[no-untyped-def]
+def _travel(world: Any, net: Any) -> str:
     timed = [(e.event, e.tick) for e in world.log]
     rows = travel_delays(net, timed, world.arena.landmarks())
     return "; ".join(f"{r['from']}->{r['to']} {r['recorded_s']} s vs {r['measured_mean_s']} s "
