@@ -29,11 +29,12 @@ LAMP_CHOICES = ("random", "alternate", "on", "off")
 TIDY_OPTIONS: dict[str, tuple[Any, ...] | type] = {
     "find": str, "ready": str, "grab": str, "recover": str, "deliver_plastic": str,
     "deliver_copper": str, "moulds": int, "demonstrations": int, "clear": bool,
-    "find_cupboard": bool, "ignore_other": bool}
+    "find_cupboard": bool, "ignore_other": bool, "back_off": float,
+    "copper_beside_basket": bool}
 TIDY_DEFAULTS = {"find": "FindObject", "ready": "GripperOpenArmDown", "grab": "Grab",
                  "recover": "GripperOpenArmUp", "deliver_plastic": "MoveToBasketDropObject",
                  "deliver_copper": "", "clear": True, "find_cupboard": False,
-                 "ignore_other": False}
+                 "ignore_other": False, "back_off": 0.0, "copper_beside_basket": False}
 
 TEACHERS: dict[str, Teacher] = {
     t.name: t
@@ -53,10 +54,11 @@ TEACHERS: dict[str, Teacher] = {
         Teacher("find-object", ("task",),
                 {"material": MATERIALS, "ready": str, "remove": str, "near_share": float,
                  "contact_share": float, "moulds": int, "demonstrations": int,
-                 "scaffolds": int, "continuous": bool},
+                 "scaffolds": int, "continuous": bool, "spots": ("random", "varied")},
                 {"material": "plastic", "ready": "GripperOpenArmDown", "remove": "",
                  "near_share": 0.5, "contact_share": 0.0, "moulds": 300,
-                 "demonstrations": 1000, "scaffolds": 3, "continuous": False},
+                 "demonstrations": 1000, "scaffolds": 3, "continuous": False,
+                 "spots": "random"},
                 teach_find_object),
         Teacher("deliver", ("task",),
                 {"material": MATERIALS, "container": CONTAINER_NAMES, "moulds": int,

@@ -148,6 +148,42 @@ def object_spot(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float
     raise ValidationError("teacher: found no free place for a canister")
 
 
+SPOT_KINDS = ("open", "wall", "corner")
+"""With ``spots = "varied"`` the scaffolds' canister spots, in turn: on open floor, by a wall,
+in a corner (the places a search meets, chosen by the teacher rather than left to chance)."""
+OPEN_FLOOR_CM = 14.0  # open floor: every wall farther than this from the canister's centre
+BY_WALL_CM = 9.0  # by a wall: one wall nearer than this, the others farther than OPEN_FLOOR_CM
+CORNER_CM = 10.0  # in a corner: two walls nearer than this
+CANISTER_CLEARANCE = 4.0  # cm from the canister's rim to anything, as in the evaluation worlds
+
+
+def spot_of_kind(sim: KheperaSim, rng: np.random.Generator, kind: str) -> tuple[float, float]:
+    """A free place for a canister of ``kind`` (see SPOT_KINDS), clear of things by
+    CANISTER_CLEARANCE and of the robot; any free place if none turns up."""
+    spec, pose = sim.spec, sim.pose
+    edge = B.OBJECT_RADIUS + CANISTER_CLEARANCE
+    for _ in range(5000):
+        x = float(rng.uniform(edge, spec.width - edge))
+        y = float(rng.uniform(edge, spec.height - edge))
+        if gap_to_things(spec, x, y) + B.ROBOT_RADIUS - B.OBJECT_RADIUS < CANISTER_CLEARANCE:
+            continue
+        if math.hypot(x - pose.x, y - pose.y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
+            continue
+        if _is_kind(kind, sorted((x, y, spec.width - x, spec.height - y))):
+            return round(x, 3), round(y, 3)
+    return object_spot(sim, rng)
+
+
+def _is_kind(kind: str, walls: list[float]) -> bool:
+    """Whether a canister whose distances to the four walls are ``walls`` (ascending) lies in a
+    place of ``kind``."""
+    if kind == "open":
+        return walls[0] > OPEN_FLOOR_CM
+    if kind == "wall":
+        return walls[0] < BY_WALL_CM and walls[1] > OPEN_FLOOR_CM
+    return walls[1] < CORNER_CM
+
+
 def place_object(ops: TeachingOps, obj: Any, spot: tuple[float, float],
                  rng: np.random.Generator) -> None:
     """Scaffold: the canister on the floor at ``spot`` (moving the robot off it if need be)."""
@@ -230,7 +266,8 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
     """FindObject (a task): with the gripper lowered and open, wander and home in on a canister
     until it sits between the fingers; that state is the goal.
 
-    The episodes are taught in ``scaffolds`` set-ups, each with the canister at one new spot;
+    The episodes are taught in ``scaffolds`` set-ups, each with the canister at one new spot
+    (anywhere free, or with ``spots = "varied"`` in turn on open floor, by a wall, in a corner);
     within one, only the robot is put somewhere else between episodes (facing the canister in
     ``near_share`` of them, touching a container in ``contact_share``). ``continuous`` moulds
     continuous steps, as continuous execution will run them."""
@@ -244,7 +281,9 @@ def teach_find_object(ops: TeachingOps, label: str, level: str, episodes: int,
             raise ValidationError(f"find-object: no {opt['material']} object in the world")
         if scaffold_of(episode, episodes, int(opt["scaffolds"])) != current:
             current = scaffold_of(episode, episodes, int(opt["scaffolds"]))
-            place_object(ops, obj, object_spot(ops.sim, rng), rng)
+            spot = object_spot(ops.sim, rng) if opt["spots"] == "random" else \
+                spot_of_kind(ops.sim, rng, SPOT_KINDS[current % len(SPOT_KINDS)])
+            place_object(ops, obj, spot, rng)
             obj = floor_object(ops.sim, str(opt["material"]))
         place_for_search(ops, obj, opt, rng)
         ensure_ready(ops, str(opt["ready"]))

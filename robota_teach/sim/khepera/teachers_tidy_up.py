@@ -24,11 +24,13 @@ from robota_teach.sim.khepera.sim import KheperaSim
 from robota_teach.sim.khepera.teachers_base import (
     TeachingOps,
     act,
+    gap_to_things,
     learner_choice,
     move_robot,
     random_pose,
 )
 from robota_teach.sim.khepera.teachers_tidy import (
+    CANISTER_CLEARANCE,
     carry,
     face_container,
     facing,
@@ -104,7 +106,9 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
     the gripper and what it holds; each choice runs to its end. The canisters go back on the
     same spots before every episode (one scaffold). With ``find_cupboard`` the robot holding
     copper turns until its camera shows the cupboard, and only then is the copper delivery
-    chosen (what the camera sees selects it); with ``ignore_other`` the first
+    chosen (what the camera sees selects it), backing off first from a container closer
+    ahead than ``back_off`` cm; with ``copper_beside_basket`` the copper canister's spot is
+    beside the basket; with ``ignore_other`` the first
     time it holds each material it is put in front of the other container, and the teacher
     rejects going there (the extension's two negative examples)."""
     materials = ("plastic", "copper") if opt["deliver_copper"] else ("plastic",)
@@ -116,7 +120,9 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
         move_robot(ops, *random_pose(ops.sim, rng, 2.0))
         for n, obj in enumerate(objects):
             if len(spots) <= n:
-                spots.append(object_spot(ops.sim, rng))
+                beside = obj.material == "copper" and opt["copper_beside_basket"]
+                spots.append(spot_beside(ops.sim, rng, "basket") if beside
+                             else object_spot(ops.sim, rng))
             place_object(ops, obj, spots[n], rng)
         ops.start(level, label)
         for _ in range(int(opt["moulds"])):
@@ -134,8 +140,44 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
                 choice = "turn_left"  # look round until the camera shows the cupboard
             elif opt["clear"] and choice != opt["grab"]:
                 clear_view(ops, rng)
+            if held is not None and held.material == "copper" and \
+                    choice in ("turn_left", deliver_for("copper", opt)) and \
+                    container_ahead(ops.sim, float(opt["back_off"])):
+                choice = "backward"  # close up the two bar codes look alike: back off first
             act(ops, label, choice, practice)
         ops.stop()
+
+
+BESIDE_GAP_CM = 4.5  # between the rims of a canister placed beside a container
+AHEAD = math.radians(60)  # a container counts as ahead within this of the heading
+
+
+def spot_beside(sim: KheperaSim, rng: np.random.Generator, container: str
+                ) -> tuple[float, float]:
+    """A canister spot BESIDE_GAP_CM from ``container``'s rim, clear of everything else by
+    CANISTER_CLEARANCE: picking the canister up there leaves the robot against the container.
+    Any free spot if none turns up."""
+    c = next(c for c in sim.spec.containers if c.name == container)
+    reach = B.CONTAINER_RADIUS + B.OBJECT_RADIUS + BESIDE_GAP_CM
+    for _ in range(500):
+        angle = float(rng.uniform(-math.pi, math.pi))
+        x, y = c.x + reach * math.cos(angle), c.y + reach * math.sin(angle)
+        if gap_to_things(sim.spec, x, y) + B.ROBOT_RADIUS - B.OBJECT_RADIUS > \
+                CANISTER_CLEARANCE:
+            return round(x, 3), round(y, 3)
+    return object_spot(sim, rng)
+
+
+def container_ahead(sim: KheperaSim, gap_cm: float) -> bool:
+    """Ground truth: a container's rim less than ``gap_cm`` from the robot's, within AHEAD of
+    the heading."""
+    pose = sim.pose
+    for c in sim.spec.containers:
+        gap = math.hypot(c.x - pose.x, c.y - pose.y) - B.CONTAINER_RADIUS - B.ROBOT_RADIUS
+        if gap < gap_cm and abs(_wrap(math.atan2(c.y - pose.y, c.x - pose.x) - pose.heading)) \
+                < AHEAD:
+            return True
+    return False
 
 
 def ignore_other(ops: TeachingOps, label: str, material: str, opt: dict[str, Any],
