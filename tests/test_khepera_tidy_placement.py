@@ -1,0 +1,89 @@
+"""Where the Tidy Up teachers put canisters, and when the copper teacher backs off.
+
+Ground-truth helpers of the scripted teachers, checked against plain geometry.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robota_teach.sim.khepera import body as B
+from robota_teach.sim.khepera.sim import KheperaSim
+from robota_teach.sim.khepera.teachers_tidy import (
+    BY_WALL_CM,
+    CANISTER_CLEARANCE,
+    CORNER_CM,
+    OPEN_FLOOR_CM,
+    SPOT_KINDS,
+    spot_of_kind,
+)
+from robota_teach.sim.khepera.teachers_tidy_up import BESIDE_GAP_CM, container_ahead, spot_beside
+from robota_teach.sim.khepera.world import Container, Pose, WorldObject, WorldSpec
+
+BASKET = Container("basket", 10.0, 30.0, (1, 1, 1, 1))
+CUPBOARD = Container("cupboard", 40.0, 10.0, (3, 1, 3))
+
+
+def tidy_sim(robot: Pose = Pose(25.0, 20.0, 0.0),
+             objects: tuple[WorldObject, ...] = ()) -> KheperaSim:
+    sim = KheperaSim(WorldSpec(50.0, 40.0, robot, objects=objects,
+                               containers=(BASKET, CUPBOARD)))
+    sim.reset(0)
+    return sim
+
+
+def rim_gaps(x: float, y: float, spec: WorldSpec) -> list[float]:
+    """A canister at (x, y): the gaps from its rim to each wall, container and floor object."""
+    r = B.OBJECT_RADIUS
+    gaps = [x - r, y - r, spec.width - x - r, spec.height - y - r]
+    gaps += [math.hypot(c.x - x, c.y - y) - B.CONTAINER_RADIUS - r for c in spec.containers]
+    gaps += [math.hypot(o.x - x, o.y - y) - 2 * r for o in spec.objects]
+    return gaps
+
+
+@pytest.mark.parametrize("kind", SPOT_KINDS)
+def test_spots_of_each_kind_lie_where_their_kind_says(kind: str) -> None:
+    sim = tidy_sim()
+    rng = np.random.default_rng(5)
+    for _ in range(25):
+        x, y = spot_of_kind(sim, rng, kind)
+        walls = sorted((x, y, 50.0 - x, 40.0 - y))
+        if kind == "open":
+            assert walls[0] > OPEN_FLOOR_CM
+        elif kind == "wall":
+            assert walls[0] < BY_WALL_CM and walls[1] > OPEN_FLOOR_CM
+        else:
+            assert walls[1] < CORNER_CM
+        assert min(rim_gaps(x, y, sim.spec)) >= CANISTER_CLEARANCE - 1e-6
+        assert math.hypot(x - 25.0, y - 20.0) >= B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0
+
+
+def test_a_spot_beside_the_basket_is_close_to_it_and_clear_of_the_rest() -> None:
+    plastic = WorldObject("plastic-1", "plastic", 14.0, 19.0)
+    sim = tidy_sim(objects=(plastic,))
+    rng = np.random.default_rng(2)
+    for _ in range(25):
+        x, y = spot_beside(sim, rng, "basket")
+        basket_gap = math.hypot(x - BASKET.x, y - BASKET.y) - B.CONTAINER_RADIUS - B.OBJECT_RADIUS
+        assert basket_gap == pytest.approx(BESIDE_GAP_CM, abs=1e-2)
+        assert min(rim_gaps(x, y, sim.spec)) >= CANISTER_CLEARANCE - 1e-2
+
+
+@pytest.mark.parametrize(("distance", "turned_deg", "gap_cm", "expected"), [
+    (11.0, 0.0, 6.0, True),     # rim 2.25 cm ahead
+    (11.0, 50.0, 6.0, True),    # still within 60 degrees of the heading
+    (11.0, 70.0, 6.0, False),   # off to the side
+    (11.0, 180.0, 6.0, False),  # behind
+    (16.0, 0.0, 6.0, False),    # rim 7.25 cm ahead
+    (11.0, 0.0, 0.0, False),    # backing off switched off
+])
+def test_a_container_counts_as_ahead_only_close_and_in_front(
+        distance: float, turned_deg: float, gap_cm: float, expected: bool) -> None:
+    """The robot ``distance`` cm from the cupboard's centre, heading ``turned_deg`` away from
+    it."""
+    x, y = CUPBOARD.x - distance, CUPBOARD.y
+    sim = tidy_sim(Pose(x, y, math.radians(turned_deg)))
+    assert container_ahead(sim, gap_cm) is expected
