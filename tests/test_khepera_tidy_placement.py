@@ -25,9 +25,10 @@ from robota_teach.sim.khepera.world import Container, Pose, WorldObject, WorldSp
 
 BASKET = Container("basket", 10.0, 30.0, (1, 1, 1, 1))
 CUPBOARD = Container("cupboard", 40.0, 10.0, (3, 1, 3))
+MIDDLE = Pose(25.0, 20.0, 0.0)
 
 
-def tidy_sim(robot: Pose = Pose(25.0, 20.0, 0.0),
+def tidy_sim(robot: Pose = MIDDLE,
              objects: tuple[WorldObject, ...] = ()) -> KheperaSim:
     sim = KheperaSim(WorldSpec(50.0, 40.0, robot, objects=objects,
                                containers=(BASKET, CUPBOARD)))
