@@ -165,13 +165,19 @@ def spot_of_kind(sim: KheperaSim, rng: np.random.Generator, kind: str) -> tuple[
     for _ in range(5000):
         x = float(rng.uniform(edge, spec.width - edge))
         y = float(rng.uniform(edge, spec.height - edge))
-        if gap_to_things(spec, x, y) + B.ROBOT_RADIUS - B.OBJECT_RADIUS < CANISTER_CLEARANCE:
+        if canister_gap(spec, x, y) < CANISTER_CLEARANCE:
             continue
         if math.hypot(x - pose.x, y - pose.y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
             continue
         if _is_kind(kind, sorted((x, y, spec.width - x, spec.height - y))):
             return round(x, 3), round(y, 3)
     return object_spot(sim, rng)
+
+
+def canister_gap(spec: Any, x: float, y: float) -> float:
+    """Free distance (cm) from the rim of a canister centred at (x, y) to the nearest wall or
+    thing."""
+    return gap_to_things(spec, x, y) + B.ROBOT_RADIUS - B.OBJECT_RADIUS
 
 
 def _is_kind(kind: str, walls: list[float]) -> bool:

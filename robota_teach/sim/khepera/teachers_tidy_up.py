@@ -24,13 +24,13 @@ from robota_teach.sim.khepera.sim import KheperaSim
 from robota_teach.sim.khepera.teachers_base import (
     TeachingOps,
     act,
-    gap_to_things,
     learner_choice,
     move_robot,
     random_pose,
 )
 from robota_teach.sim.khepera.teachers_tidy import (
     CANISTER_CLEARANCE,
+    canister_gap,
     carry,
     face_container,
     facing,
@@ -162,8 +162,7 @@ def spot_beside(sim: KheperaSim, rng: np.random.Generator, container: str
     for _ in range(500):
         angle = float(rng.uniform(-math.pi, math.pi))
         x, y = c.x + reach * math.cos(angle), c.y + reach * math.sin(angle)
-        if gap_to_things(sim.spec, x, y) + B.ROBOT_RADIUS - B.OBJECT_RADIUS > \
-                CANISTER_CLEARANCE:
+        if canister_gap(sim.spec, x, y) >= CANISTER_CLEARANCE:
             return round(x, 3), round(y, 3)
     return object_spot(sim, rng)
 
@@ -172,12 +171,8 @@ def container_ahead(sim: KheperaSim, gap_cm: float) -> bool:
     """Ground truth: a container's rim less than ``gap_cm`` from the robot's, within AHEAD of
     the heading."""
     pose = sim.pose
-    for c in sim.spec.containers:
-        gap = math.hypot(c.x - pose.x, c.y - pose.y) - B.CONTAINER_RADIUS - B.ROBOT_RADIUS
-        if gap < gap_cm and abs(_wrap(math.atan2(c.y - pose.y, c.x - pose.x) - pose.heading)) \
-                < AHEAD:
-            return True
-    return False
+    return any(math.hypot(c.x - pose.x, c.y - pose.y) - B.CONTAINER_RADIUS - B.ROBOT_RADIUS
+               < gap_cm and facing(sim, c.name, AHEAD) for c in sim.spec.containers)
 
 
 def ignore_other(ops: TeachingOps, label: str, material: str, opt: dict[str, Any],
