@@ -17,6 +17,7 @@ from robota_teach.sim.khepera.teachers_tidy import (
     CANISTER_CLEARANCE,
     CORNER_CM,
     OPEN_FLOOR_CM,
+    ROBOT_CLEARANCE,
     SPOT_KINDS,
     spot_of_kind,
 )
@@ -59,7 +60,7 @@ def test_spots_of_each_kind_lie_where_their_kind_says(kind: str) -> None:
         else:
             assert walls[1] < CORNER_CM
         assert min(rim_gaps(x, y, sim.spec)) >= CANISTER_CLEARANCE - 1e-6
-        assert math.hypot(x - 25.0, y - 20.0) >= B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0
+        assert math.hypot(x - 25.0, y - 20.0) >= B.ROBOT_RADIUS + B.OBJECT_RADIUS + ROBOT_CLEARANCE
 
 
 def test_a_spot_beside_the_basket_is_close_to_it_and_clear_of_the_rest() -> None:

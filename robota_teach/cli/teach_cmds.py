@@ -19,6 +19,7 @@ from robota_teach.cli.framework import JsonFlag, console, err_console, new_typer
 from robota_teach.cli.render import say
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.limits import MAX_JOBS, MAX_STEPS, MAX_TRIALS
+from robota_teach.core.stats import interval_text
 from robota_teach.core.wording import one_of
 from robota_teach.storage.store import EventStore
 
@@ -285,8 +286,6 @@ def evaluate(
 
 def readable_evaluation(result: dict[str, Any]) -> dict[str, Any]:
     """An evaluation for people: the criteria list left to --help, failures summarised."""
-    from robota_teach.core.stats import interval_text
-
     out = {k: v for k, v in result.items() if k not in ("criteria", "failures")}
     interval = result.get("success_interval")
     if interval:

@@ -138,12 +138,20 @@ def floor_object(sim: KheperaSim, material: str) -> Any:
     return next((o for o in sim.floor_objects() if o.material == material), None)
 
 
+ROBOT_CLEARANCE = 4.0  # cm from a new canister spot's rim to the robot's
+
+
+def clear_of_robot(sim: KheperaSim, x: float, y: float) -> bool:
+    """Whether a canister centred at (x, y) lies ROBOT_CLEARANCE clear of the robot."""
+    pose = sim.pose
+    return math.hypot(x - pose.x, y - pose.y) > B.ROBOT_RADIUS + B.OBJECT_RADIUS + ROBOT_CLEARANCE
+
+
 def object_spot(sim: KheperaSim, rng: np.random.Generator) -> tuple[float, float]:
     """A free place for a canister on the floor, clear of things and of the robot."""
-    pose = sim.pose
     for _ in range(500):
         x, y, _ = random_pose(sim, rng, 4.0)
-        if math.hypot(x - pose.x, y - pose.y) > B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
+        if clear_of_robot(sim, x, y):
             return round(x, 3), round(y, 3)
     raise ValidationError("teacher: found no free place for a canister")
 
@@ -160,14 +168,12 @@ CANISTER_CLEARANCE = 4.0  # cm from the canister's rim to anything, as in the ev
 def spot_of_kind(sim: KheperaSim, rng: np.random.Generator, kind: str) -> tuple[float, float]:
     """A free place for a canister of ``kind`` (see SPOT_KINDS), clear of things by
     CANISTER_CLEARANCE and of the robot; any free place if none turns up."""
-    spec, pose = sim.spec, sim.pose
+    spec = sim.spec
     edge = B.OBJECT_RADIUS + CANISTER_CLEARANCE
     for _ in range(5000):
         x = float(rng.uniform(edge, spec.width - edge))
         y = float(rng.uniform(edge, spec.height - edge))
-        if canister_gap(spec, x, y) < CANISTER_CLEARANCE:
-            continue
-        if math.hypot(x - pose.x, y - pose.y) < B.ROBOT_RADIUS + B.OBJECT_RADIUS + 4.0:
+        if canister_gap(spec, x, y) < CANISTER_CLEARANCE or not clear_of_robot(sim, x, y):
             continue
         if _is_kind(kind, sorted((x, y, spec.width - x, spec.height - y))):
             return round(x, 3), round(y, 3)
