@@ -95,17 +95,21 @@ def in_drop_zone(sim: KheperaSim, container: str) -> bool:
 
 def hidden_behind(sim: KheperaSim, container: str) -> str | None:
     """Ground truth: the container that hides ``container`` from the robot, if one does."""
-    pose, spec = sim.pose, sim.spec
+    return hidden_from(sim.spec, sim.pose.x, sim.pose.y, container)
+
+
+def hidden_from(spec: Any, x: float, y: float, container: str) -> str | None:
+    """Ground truth: the container that hides ``container`` from a robot at (x, y), if any."""
     target = next((c for c in spec.containers if c.name == container), None)
     if target is None:
         return None
-    dx, dy = target.x - pose.x, target.y - pose.y
+    dx, dy = target.x - x, target.y - y
     dist = math.hypot(dx, dy) or 1.0
     for c in spec.containers:
         if c.name == container:
             continue
-        along = ((c.x - pose.x) * dx + (c.y - pose.y) * dy) / dist
-        off = abs((c.x - pose.x) * dy - (c.y - pose.y) * dx) / dist
+        along = ((c.x - x) * dx + (c.y - y) * dy) / dist
+        off = abs((c.x - x) * dy - (c.y - y) * dx) / dist
         if 0 < along < dist and off < B.CONTAINER_RADIUS:
             return c.name
     return None

@@ -35,6 +35,7 @@ from robota_teach.sim.khepera.teachers_tidy import (
     face_container,
     facing,
     gripper_state,
+    hidden_from,
     object_spot,
     place_object,
 )
@@ -106,9 +107,12 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
     the gripper and what it holds; each choice runs to its end. The canisters go back on the
     same spots before every episode (one scaffold). With ``find_cupboard`` the robot holding
     copper turns until its camera shows the cupboard, and only then is the copper delivery
-    chosen (what the camera sees selects it), backing off first from a container closer
-    ahead than ``back_off`` cm; with ``copper_beside_basket`` the copper canister's spot is
-    beside the basket; with ``ignore_other`` the first
+    chosen (what the camera sees selects it, so the view is not cleared for that choice),
+    backing off first from a container whose bar code is in view closer ahead than
+    ``back_off`` cm; with ``look_anywhere`` the robot is first put somewhere free on the floor
+    (a placement), so the cupboard comes into view from many places; with
+    ``copper_beside_basket`` the copper canister's spot is beside the basket; with
+    ``ignore_other`` the first
     time it holds each material it is put in front of the other container, and the teacher
     rejects going there (the extension's two negative examples)."""
     materials = ("plastic", "copper") if opt["deliver_copper"] else ("plastic",)
@@ -125,6 +129,7 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
                              else object_spot(ops.sim, rng))
             place_object(ops, obj, spots[n], rng)
         ops.start(level, label)
+        looking = False  # looking round for the cupboard
         for _ in range(int(opt["moulds"])):
             if tidied(ops.sim, objects):
                 break
@@ -135,17 +140,57 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
                 ignore_other(ops, label, held.material, opt, rng)
                 continue
             choice = tidy_choice(ops.sim, opt)
-            if held is not None and held.material == "copper" and opt["find_cupboard"] \
-                    and choice == deliver_for("copper", opt) and not sees(ops.sim, "cupboard"):
-                choice = "turn_left"  # look round until the camera shows the cupboard
+            if camera_selects(held, choice, opt):
+                choice = look_for_cupboard(ops, opt, rng, looking)
             elif opt["clear"] and choice != opt["grab"]:
                 clear_view(ops, rng)
-            if held is not None and held.material == "copper" and \
-                    choice in ("turn_left", deliver_for("copper", opt)) and \
-                    container_ahead(ops.sim, float(opt["back_off"])):
+            looking = choice == "turn_left" and camera_selects(held, deliver_for("copper", opt),
+                                                                opt)
+            if backs_off(ops.sim, held, choice, opt):
                 choice = "backward"  # close up the two bar codes look alike: back off first
             act(ops, label, choice, practice)
         ops.stop()
+
+
+def camera_selects(held: WorldObject | None, choice: str, opt: dict[str, Any]) -> bool:
+    """Whether ``choice`` is the copper delivery that the camera's view of the cupboard
+    selects (``find_cupboard``): the view is then what the choice is recorded with."""
+    return held is not None and held.material == "copper" and bool(opt["find_cupboard"]) \
+        and choice == deliver_for("copper", opt)
+
+
+def look_for_cupboard(ops: TeachingOps, opt: dict[str, Any], rng: np.random.Generator,
+                      looking: bool) -> str:
+    """The copper delivery once the camera shows the cupboard, else a turn to look round.
+    With ``look_anywhere`` a new look-round starts somewhere free on the floor (a placement)."""
+    if not looking and opt["look_anywhere"] and not sees(ops.sim, "cupboard"):
+        move_robot(ops, *pose_in_sight_of(ops.sim, rng, "cupboard"))
+    return deliver_for("copper", opt) if sees(ops.sim, "cupboard") else "turn_left"
+
+
+SIGHT_CM = (10.0, 35.0)  # from the robot's centre to the container's, for pose_in_sight_of
+
+
+def pose_in_sight_of(sim: KheperaSim, rng: np.random.Generator, container: str
+                     ) -> tuple[float, float, float]:
+    """A free robot pose, any heading, SIGHT_CM from ``container`` with nothing between: a
+    look round from there brings the container into view. Any free pose if none turns up."""
+    c = next(c for c in sim.spec.containers if c.name == container)
+    for _ in range(200):
+        x, y, heading = random_pose(sim, rng, 2.0)
+        if SIGHT_CM[0] <= math.hypot(c.x - x, c.y - y) <= SIGHT_CM[1] and \
+                hidden_from(sim.spec, x, y, container) is None:
+            return x, y, heading
+    return random_pose(sim, rng, 2.0)
+
+
+def backs_off(sim: KheperaSim, held: WorldObject | None, choice: str,
+              opt: dict[str, Any]) -> bool:
+    """Holding copper, about to look round or deliver, with a container's bar code in view and
+    its rim closer ahead than ``back_off`` cm."""
+    return held is not None and held.material == "copper" and \
+        choice in ("turn_left", deliver_for("copper", opt)) and \
+        container_ahead(sim, float(opt["back_off"])) and float(sim.state_vector()[4]) > 0
 
 
 BESIDE_GAP_CM = 4.5  # between the rims of a canister placed beside a container
