@@ -14,6 +14,7 @@ from robota_teach.app.khepera_eval import teaching_hierarchy
 from robota_teach.app.lessons import LESSON_DIR, builtin_lessons
 from robota_teach.core.errors import ValidationError
 from robota_teach.core.khepera.lesson_format import parse_lesson
+from robota_teach.sim.khepera.perception import STATE_FEATURES
 from robota_teach.sim.khepera.teachers import option_specs
 from robota_teach.storage.store import EventStore
 
@@ -173,7 +174,12 @@ def test_copper_extension_in_80_percent_and_tidy_up_still_in_85(at_seed, seed: i
     store, report = at_seed("tidy-up-copper", seed)
     assert report["budget_summary"]["max_scaffolds_per_competence"] <= 3
     assert report["budget_summary"]["max_episodes_per_scaffold"] <= 15
-    negatives = teaching_hierarchy(store, report["session"])[1].competences["TidyUp"].negatives
+    hierarchy = teaching_hierarchy(store, report["session"])[1]
+    negatives = hierarchy.competences["TidyUp"].negatives
+    cup_rows = [row for row, label in hierarchy.tables["TidyUp"].rows()
+                if label == "MoveToCupDropObject"]
+    bars_seen = STATE_FEATURES.index("bars_seen")
+    assert cup_rows and all(row[bars_seen] > 0 for row in cup_rows)  # chosen by the camera
     assert ("MoveToCupDropObject", "MoveToBasketDropObject") in negatives
     assert ("MoveToBasketDropObject", "MoveToCupDropObject") in negatives
     both = evaluated(store, report)

@@ -1,4 +1,4 @@
-"""Where the Tidy Up teachers put canisters, and when the copper teacher backs off.
+"""Where the Tidy Up teachers put canisters and the robot, and when the copper teacher backs off.
 
 Ground-truth helpers of the scripted teachers, checked against plain geometry.
 """
@@ -21,7 +21,14 @@ from robota_teach.sim.khepera.teachers_tidy import (
     SPOT_KINDS,
     spot_of_kind,
 )
-from robota_teach.sim.khepera.teachers_tidy_up import BESIDE_GAP_CM, container_ahead, spot_beside
+from robota_teach.sim.khepera.teachers_tidy_up import (
+    BESIDE_GAP_CM,
+    SIGHT_CM,
+    backs_off,
+    container_ahead,
+    pose_in_sight_of,
+    spot_beside,
+)
 from robota_teach.sim.khepera.world import Container, Pose, WorldObject, WorldSpec
 
 BASKET = Container("basket", 10.0, 30.0, (1, 1, 1, 1))
@@ -89,3 +96,34 @@ def test_a_container_counts_as_ahead_only_close_and_in_front(
     x, y = CUPBOARD.x - distance, CUPBOARD.y
     sim = tidy_sim(Pose(x, y, math.radians(turned_deg)))
     assert container_ahead(sim, gap_cm) is expected
+
+
+def test_a_look_round_starts_in_sight_of_the_cupboard_with_the_basket_not_between() -> None:
+    sim = tidy_sim()
+    rng = np.random.default_rng(2)
+    for _ in range(40):
+        x, y, _ = pose_in_sight_of(sim, rng, "cupboard")
+        dx, dy = CUPBOARD.x - x, CUPBOARD.y - y
+        dist = math.hypot(dx, dy)
+        assert SIGHT_CM[0] <= dist <= SIGHT_CM[1]
+        along = ((BASKET.x - x) * dx + (BASKET.y - y) * dy) / dist
+        off = abs((BASKET.x - x) * dy - (BASKET.y - y) * dx) / dist
+        assert not (0 < along < dist and off < B.CONTAINER_RADIUS)
+
+
+@pytest.mark.parametrize(("turned_deg", "expected"), [(0.0, True), (55.0, False)])
+def test_the_copper_teacher_backs_off_only_with_a_bar_code_in_view(
+        turned_deg: float, expected: bool) -> None:
+    """The basket's rim 3 cm ahead: straight ahead the camera shows its bars; turned 55 degrees
+    it is still ahead for ``container_ahead`` (60) but outside the camera's 36-degree view."""
+    distance = B.CONTAINER_RADIUS + B.ROBOT_RADIUS + 3.0
+    sim = tidy_sim(Pose(BASKET.x + distance, BASKET.y, math.radians(180.0 + turned_deg)))
+    copper = WorldObject("copper-1", "copper", 0.0, 0.0)
+    sim.place_object(copper, in_gripper=True)
+    held = sim.carried_object()
+    opt = {"back_off": 6.0, "deliver_copper": "MoveToCupDropObject",
+           "deliver_plastic": "MoveToBasketDropObject"}
+    assert container_ahead(sim, 6.0)
+    assert bool(sim.state_vector()[4] > 0) is expected
+    assert backs_off(sim, held, "turn_left", opt) is expected
+    assert not backs_off(sim, held, "FindObject", opt)

@@ -140,12 +140,12 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
                 ignore_other(ops, label, held.material, opt, rng)
                 continue
             choice = tidy_choice(ops.sim, opt)
-            if camera_selects(held, choice, opt):
+            by_camera = camera_selects(held, choice, opt)
+            if by_camera:
                 choice = look_for_cupboard(ops, opt, rng, looking)
             elif opt["clear"] and choice != opt["grab"]:
                 clear_view(ops, rng)
-            looking = choice == "turn_left" and camera_selects(held, deliver_for("copper", opt),
-                                                                opt)
+            looking = by_camera and choice == "turn_left"
             if backs_off(ops.sim, held, choice, opt):
                 choice = "backward"  # close up the two bar codes look alike: back off first
             act(ops, label, choice, practice)
