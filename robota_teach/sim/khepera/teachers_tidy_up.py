@@ -109,8 +109,8 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
     copper turns until its camera shows the cupboard, and only then is the copper delivery
     chosen (what the camera sees selects it, so the view is not cleared for that choice),
     backing off first from a container whose bar code is in view closer ahead than
-    ``back_off`` cm; with ``look_anywhere`` the robot is first put somewhere free on the floor
-    (a placement), so the cupboard comes into view from many places; with
+    ``back_off`` cm; with ``look_anywhere`` a look-round starts from a pose in sight of the
+    cupboard (a placement, see ``pose_in_sight_of``), so it is seen from many places; with
     ``copper_beside_basket`` the copper canister's spot is beside the basket; with
     ``ignore_other`` the first
     time it holds each material it is put in front of the other container, and the teacher
