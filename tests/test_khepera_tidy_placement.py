@@ -12,6 +12,7 @@ import pytest
 
 from robota_teach.sim.khepera import body as B
 from robota_teach.sim.khepera.sim import KheperaSim
+from robota_teach.sim.khepera.teachers_base import random_pose
 from robota_teach.sim.khepera.teachers_tidy import (
     BY_WALL_CM,
     CANISTER_CLEARANCE,
@@ -98,17 +99,26 @@ def test_a_container_counts_as_ahead_only_close_and_in_front(
     assert container_ahead(sim, gap_cm) is expected
 
 
+def basket_between(x: float, y: float, basket: Container) -> bool:
+    """Whether the basket's drum crosses the segment from (x, y) to the cupboard's centre."""
+    dx, dy = CUPBOARD.x - x, CUPBOARD.y - y
+    t = ((basket.x - x) * dx + (basket.y - y) * dy) / (dx * dx + dy * dy)
+    t = min(max(t, 0.0), 1.0)
+    return math.hypot(x + t * dx - basket.x, y + t * dy - basket.y) < B.CONTAINER_RADIUS
+
+
 def test_a_look_round_starts_in_sight_of_the_cupboard_with_the_basket_not_between() -> None:
-    sim = tidy_sim()
+    basket = Container("basket", 26.0, 10.0, (1, 1, 1, 1))  # in line with the cupboard
+    sim = KheperaSim(WorldSpec(50.0, 40.0, MIDDLE, containers=(basket, CUPBOARD)))
+    sim.reset(0)
     rng = np.random.default_rng(2)
-    for _ in range(40):
+    in_range = [p for p in (random_pose(sim, rng, 2.0) for _ in range(400))
+                if SIGHT_CM[0] <= math.hypot(CUPBOARD.x - p[0], CUPBOARD.y - p[1]) <= SIGHT_CM[1]]
+    assert any(basket_between(x, y, basket) for x, y, _ in in_range)  # hidden poses exist
+    for _ in range(60):
         x, y, _ = pose_in_sight_of(sim, rng, "cupboard")
-        dx, dy = CUPBOARD.x - x, CUPBOARD.y - y
-        dist = math.hypot(dx, dy)
-        assert SIGHT_CM[0] <= dist <= SIGHT_CM[1]
-        along = ((BASKET.x - x) * dx + (BASKET.y - y) * dy) / dist
-        off = abs((BASKET.x - x) * dy - (BASKET.y - y) * dx) / dist
-        assert not (0 < along < dist and off < B.CONTAINER_RADIUS)
+        assert SIGHT_CM[0] <= math.hypot(CUPBOARD.x - x, CUPBOARD.y - y) <= SIGHT_CM[1]
+        assert not basket_between(x, y, basket)
 
 
 @pytest.mark.parametrize(("turned_deg", "expected"), [(0.0, True), (55.0, False)])

@@ -162,7 +162,7 @@ def camera_selects(held: WorldObject | None, choice: str, opt: dict[str, Any]) -
 def look_for_cupboard(ops: TeachingOps, opt: dict[str, Any], rng: np.random.Generator,
                       looking: bool) -> str:
     """The copper delivery once the camera shows the cupboard, else a turn to look round.
-    With ``look_anywhere`` a new look-round starts somewhere free on the floor (a placement)."""
+    With ``look_anywhere`` a new look-round starts from a pose in sight of the cupboard."""
     if not looking and opt["look_anywhere"] and not sees(ops.sim, "cupboard"):
         move_robot(ops, *pose_in_sight_of(ops.sim, rng, "cupboard"))
     return deliver_for("copper", opt) if sees(ops.sim, "cupboard") else "turn_left"
