@@ -27,7 +27,9 @@ from robota_teach.sim.khepera.teachers_tidy_up import (
     SIGHT_CM,
     backs_off,
     container_ahead,
+    heading_short_of,
     pose_in_sight_of,
+    sees,
     spot_beside,
 )
 from robota_teach.sim.khepera.world import Container, Pose, WorldObject, WorldSpec
@@ -137,3 +139,26 @@ def test_the_copper_teacher_backs_off_only_with_a_bar_code_in_view(
     assert bool(sim.state_vector()[4] > 0) is expected
     assert backs_off(sim, held, "turn_left", opt) is expected
     assert not backs_off(sim, held, "FindObject", opt)
+
+
+def test_a_short_look_round_starts_with_the_cupboard_just_left_of_the_view() -> None:
+    """With ``look_turn`` the look-round's heading leaves the cupboard outside the camera's
+    view, at most that many degrees beyond its left edge: a few turns left bring it in."""
+    rng = np.random.default_rng(4)
+    look_turn = 60.0
+    most_turns = 0
+    for _ in range(40):
+        x, y, _ = pose_in_sight_of(tidy_sim(), rng, "cupboard")
+        heading = heading_short_of(tidy_sim(), x, y, "cupboard", look_turn, rng)
+        bearing = math.degrees(math.atan2(CUPBOARD.y - y, CUPBOARD.x - x) - heading)
+        beyond = (bearing + 180.0) % 360.0 - 180.0 - math.degrees(B.CAMERA_FOV) / 2
+        assert 0.0 <= beyond <= look_turn
+        sim = tidy_sim(Pose(x, y, heading))
+        assert not sees(sim, "cupboard")
+        turns = 0
+        while not sees(sim, "cupboard"):
+            sim.step("turn_left")
+            turns += 1
+            assert turns <= look_turn / 5.0 + 2  # 5 degrees a turn, give or take wheel noise
+        most_turns = max(most_turns, turns)
+    assert most_turns > look_turn / 5.0 / 2  # the draws spread over the whole range

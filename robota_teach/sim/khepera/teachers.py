@@ -30,12 +30,12 @@ TIDY_OPTIONS: dict[str, tuple[Any, ...] | type] = {
     "find": str, "ready": str, "grab": str, "recover": str, "deliver_plastic": str,
     "deliver_copper": str, "moulds": int, "demonstrations": int, "clear": bool,
     "find_cupboard": bool, "ignore_other": bool, "back_off": float,
-    "copper_beside_basket": bool, "look_anywhere": bool}
+    "copper_beside_basket": bool, "look_anywhere": bool, "look_turn": float}
 TIDY_DEFAULTS = {"find": "FindObject", "ready": "GripperOpenArmDown", "grab": "Grab",
                  "recover": "GripperOpenArmUp", "deliver_plastic": "MoveToBasketDropObject",
                  "deliver_copper": "", "clear": True, "find_cupboard": False,
                  "ignore_other": False, "back_off": 0.0, "copper_beside_basket": False,
-                 "look_anywhere": False}
+                 "look_anywhere": False, "look_turn": 0.0}
 
 TEACHERS: dict[str, Teacher] = {
     t.name: t

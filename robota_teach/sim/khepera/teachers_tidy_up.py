@@ -110,11 +110,12 @@ def teach_tidy_up(ops: TeachingOps, label: str, level: str, episodes: int,
     chosen (what the camera sees selects it, so the view is not cleared for that choice),
     backing off first from a container whose bar code is in view closer ahead than
     ``back_off`` cm; with ``look_anywhere`` a look-round starts from a pose in sight of the
-    cupboard (a placement, see ``pose_in_sight_of``), so it is seen from many places; with
-    ``copper_beside_basket`` the copper canister's spot is beside the basket; with
-    ``ignore_other`` the first
-    time it holds each material it is put in front of the other container, and the teacher
-    rejects going there (the extension's two negative examples)."""
+    cupboard (a placement, see ``pose_in_sight_of``), so it is seen from many places, and
+    with ``look_turn`` > 0 from a heading at most that many degrees short of it (see
+    ``heading_short_of``); with ``copper_beside_basket`` the copper canister's spot is
+    beside the basket; with ``ignore_other`` the first time it holds each material it is put
+    in front of the other container, and the teacher rejects going there (the extension's
+    two negative examples)."""
     materials = ("plastic", "copper") if opt["deliver_copper"] else ("plastic",)
     objects = canisters(ops.sim, materials)
     spots: list[tuple[float, float]] = []
@@ -162,10 +163,27 @@ def camera_selects(held: WorldObject | None, choice: str, opt: dict[str, Any]) -
 def look_for_cupboard(ops: TeachingOps, opt: dict[str, Any], rng: np.random.Generator,
                       looking: bool) -> str:
     """The copper delivery once the camera shows the cupboard, else a turn to look round.
-    With ``look_anywhere`` a new look-round starts from a pose in sight of the cupboard."""
+    With ``look_anywhere`` a new look-round starts from a pose in sight of the cupboard,
+    with ``look_turn`` facing just right of it."""
     if not looking and opt["look_anywhere"] and not sees(ops.sim, "cupboard"):
-        move_robot(ops, *pose_in_sight_of(ops.sim, rng, "cupboard"))
+        x, y, heading = pose_in_sight_of(ops.sim, rng, "cupboard")
+        if opt["look_turn"] > 0:
+            heading = heading_short_of(ops.sim, x, y, "cupboard", float(opt["look_turn"]), rng)
+        move_robot(ops, x, y, heading)
     return deliver_for("copper", opt) if sees(ops.sim, "cupboard") else "turn_left"
+
+
+def heading_short_of(sim: KheperaSim, x: float, y: float, container: str, degrees: float,
+                     rng: np.random.Generator) -> float:
+    """A heading from (x, y) with ``container`` just left of the camera's field of view, up
+    to ``degrees`` beyond its edge: a short turn left brings it into view.
+
+    A look-round from any heading moulds up to 72 turns for its one delivery, and TidyUp's
+    memory then holds many times more turn rows than delivery rows; a view of the cupboard
+    the delivery rows do not cover finds a turn row nearest, and the robot turns on."""
+    c = next(c for c in sim.spec.containers if c.name == container)
+    beyond = B.CAMERA_FOV / 2 + math.radians(float(rng.uniform(0.0, degrees)))
+    return _wrap(math.atan2(c.y - y, c.x - x) - beyond)
 
 
 SIGHT_CM = (10.0, 35.0)  # from the robot's centre to the container's, for pose_in_sight_of
